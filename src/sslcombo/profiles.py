@@ -40,8 +40,17 @@ class RobotProfile:
     #: [s] from the trigger (ball sensor, or an IMMEDIATE command's arrival) to the kick plate
     #: reaching the ball; the kick happens only if the ball is still in the plate's reach then
     kick_delay: float = 0.0
+    #: [1] achieved / commanded velocity of this robot's drive, persistent (a robot 5 % slow stays
+    #: slow); applied before the speed cap. The nominal profiles have 1; a plant draws it per robot
+    drive_gain: float = 1.0
+    #: [1] achieved / commanded kick speed of this robot's kicker, before the per-kick noise
+    kick_gain: float = 1.0
 
     def __post_init__(self) -> None:
+        for key in ("drive_gain", "kick_gain"):
+            v = getattr(self, key)
+            if not (isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and v > 0):
+                raise ConfigError(f"robot profile {self.name!r}: {key} must be a finite number > 0, got {v!r}")
         for key in ("radius", "height", "kicker_offset", "mass", "max_speed", "acceleration", "braking",
                     "max_angular_speed", "angular_acceleration", "max_kick_speed"):
             v = getattr(self, key)

@@ -17,7 +17,7 @@ from .backends import Backend, make_backend
 from .journal import Journal
 from .scenario import Scenario
 from .stats import rate
-from .trials import EXTRA_CLASSES, FAILURE_CLASSES, TrialTask, run_trial, trial_seed
+from .trials import EXTRA_CLASSES, FAILURE_CLASSES, TrialTask, run_trial, trial_plant, trial_seed
 
 JOURNAL_NAME = "trials.jsonl"
 RECORDINGS_DIR = "recordings"
@@ -109,8 +109,8 @@ def run_trials(scenario: Scenario, out_dir: str | Path, *, trials: int | None = 
     # missing (journaled by a run without recordings): re-run only to record them (deterministic)
     todo = [i for i in range(n) if i not in journal.done
             or (i < record and not Path(_record_path(out_dir, i)).exists())]
-    tasks = [TrialTask(scenario, i, trial_seed(scenario.seed, i), _record_path(out_dir, i) if i < record else None)
-             for i in todo]
+    tasks = [TrialTask(scenario, i, trial_seed(scenario.seed, i), _record_path(out_dir, i) if i < record else None,
+                       *trial_plant(scenario, i)) for i in todo]
     mismatched: list[int] = []
     errors: dict[int, dict] = {}
     own = not hasattr(backend, "imap_unordered")

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
 
+from ..data import load_table
 from ..errors import ConfigError
 from ..geometry.field import Field, load_field
 from ..profiles import load_robot_profile, load_vision_profile
@@ -22,6 +23,7 @@ B_CONTROLS = ("perpendicular", "along-pass-line")
 PLAYS = ("auto", "shoot", "direct-pass", "123")
 OPPONENT_KINDS = ("stationary-goalie", "active-goalie", "interceptor", "stationary")
 ATTACKER_ROLES = ("A", "B", "C")
+ENGINES = ("mujoco", "rsim")  #: physics engines an episode can run on
 
 
 @dataclass(frozen=True, slots=True)
@@ -73,6 +75,11 @@ class Scenario:
     timeout: float  #: [s] episode time limit
     source: str = ""  #: the file it was read from
     extra: dict = field(default_factory=dict)  #: free-form metadata kept in result files
+    #: the plant profile the simulator runs on (``data/plants.toml``), hidden from the AI
+    plant: str = "exact"
+    #: plants drawn for a run: trial i runs on plant i % plants; 0: a new plant every trial
+    plants: int = 10
+    engine: str = "mujoco"  #: one of ENGINES
 
     @property
     def field(self) -> Field:
@@ -95,7 +102,7 @@ class Scenario:
             "opponents": [{"kind": o.kind, "start": [o.start.x, o.start.y, o.start.theta]} for o in self.opponents],
             "speeds": {"pass": self.speeds.pass_, "redirect": self.speeds.redirect, "shot": self.speeds.shot},
             "trials": self.trials, "seed": self.seed, "jitter": self.jitter, "timeout": self.timeout,
-            "source": self.source,
+            "source": self.source, "plant": self.plant, "plants": self.plants, "engine": self.engine,
         }
 
 
@@ -137,6 +144,13 @@ def validate(s: Scenario) -> None:
     _choice("b_control", s.b_control, B_CONTROLS)
     _choice("play", s.play, PLAYS)
     _choice("positioning", s.positioning, ("fixed", "play"))
+    _choice("engine", s.engine, ENGINES)
+    plants = sorted(load_table("plants.toml"))
+    if s.plant not in plants:
+        raise ConfigError(f"scenario {s.name!r}: unknown plant profile {s.plant!r}; expected one of {plants}")
+    if isinstance(s.plants, bool) or not isinstance(s.plants, int) or s.plants < 0:
+        raise ConfigError(f"scenario {s.name!r}: plants must be an integer >= 0 (0: a new plant every trial), "
+                          f"got {s.plants!r}")
     missing = [r for r in ATTACKER_ROLES if r not in s.attackers]
     if missing:
         raise ConfigError(f"scenario {s.name!r}: missing attacker roles {missing}; the plays need A, B and C")
@@ -167,7 +181,7 @@ def parse(data: dict, source: str = "<dict>") -> Scenario:
     """Build and validate a Scenario from a parsed TOML table."""
     known = {"name", "description", "field", "profile", "opponent_profile", "speed_limit", "vision",
              "b_control", "play", "positioning", "robots", "opponents", "speeds", "trials", "seed",
-             "jitter", "timeout", "extra"}
+             "jitter", "timeout", "extra", "plant", "plants", "engine"}
     unknown = set(data) - known
     if unknown:
         raise ConfigError(f"{source}: unknown keys {sorted(unknown)}; expected some of {sorted(known)}")
@@ -226,6 +240,9 @@ def parse(data: dict, source: str = "<dict>") -> Scenario:
         timeout=_num("timeout", data.get("timeout", 10.0), positive=True),
         source=source,
         extra=dict(data.get("extra", {})),
+        plant=str(data.get("plant", "exact")),
+        plants=data.get("plants", 10),
+        engine=str(data.get("engine", "mujoco")),
     )
     validate(s)
     return s

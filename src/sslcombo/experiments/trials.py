@@ -39,6 +39,20 @@ def trial_seed(seed: int, index: int) -> int:
     return int(state[0] >> np.uint64(1))
 
 
+def trial_plant(scenario: Scenario, index: int) -> tuple[int | None, int | None]:
+    """(plant index, plant seed) of trial ``index``: trial i runs on plant ``i % scenario.plants``
+    (``plant_seed(scenario.seed, k)``); with ``plants = 0`` every trial draws its own plant from
+    its own seed (plant index None); the ``exact`` plant has no seed (None, None)."""
+    if scenario.plant == "exact":
+        return None, None
+    if scenario.plants == 0:
+        return None, trial_seed(scenario.seed, index)
+    from ..sim.plant import plant_seed  # the plant is the simulator's side
+
+    k = index % scenario.plants
+    return k, plant_seed(scenario.seed, k)
+
+
 @dataclass(frozen=True, slots=True)
 class TrialTask:
     """What a worker needs to run one trial."""
@@ -47,6 +61,8 @@ class TrialTask:
     index: int  #: trial index, 0-based
     seed: int  #: episode seed (trial_seed(scenario seed, index))
     record_path: str | None = None  #: where to save the recording, None: do not record
+    plant_index: int | None = None  #: which plant of the run (``trial_plant``), None: exact or per trial
+    plant_seed: int | None = None  #: its seed, None: exact (or the episode seed)
 
 
 def _jsonable(value, depth: int = 0):
@@ -102,10 +118,12 @@ def run_trial(task: TrialTask) -> dict:
     """Run one trial through the real episode runner; return its record (never raises)."""
     t0 = time.perf_counter()
     rec = {"trial": task.index, "seed": task.seed}
+    if task.plant_seed is not None:
+        rec.update(plant_index=task.plant_index, plant_seed=task.plant_seed)
     try:
         from ..runner.episode import run_episode  # imported here: heavy (simulator, AI)
 
-        res = run_episode(task.scenario, task.seed, record=task.record_path is not None)
+        res = run_episode(task.scenario, task.seed, record=task.record_path is not None, plant_seed=task.plant_seed)
         metrics = _jsonable(res.metrics or {})
         rec.update(outcome=res.outcome, failure=res.failure, play=res.play, duration=_jsonable(res.duration),
                    cls=classify(res.outcome, res.failure, res.play, metrics.get("scorer")),

@@ -50,7 +50,8 @@ def scenario_server_parts(scenario, seed: int, opponents_in_server: bool = True)
     from ..runner.setup import ROLE_IDS
 
     s = _scenario(scenario)
-    sim, _blue_wm, _team, yellow_wm, opponents, _poses, ours = build(s, seed)
+    setup = build(s, seed)
+    sim, yellow_wm, opponents, ours = setup.sim, setup.yellow_wm, setup.opponents, setup.ours
     referee = Referee(timeout=s.timeout, kicker_offset=ours.kicker_offset, team="blue")
     referee.set_play(s.play if s.play != "auto" else "", {r: ROLE_IDS[r] for r in s.attackers})
     controllers = {}

@@ -8,9 +8,14 @@ and steps the simulator with both teams' commands. The ``Referee`` ends the epis
 an interception, the ball leaving the field or stopping, or the timeout; the loop is bounded by
 the timeout in control steps, so it never hangs.
 
+The simulator runs on a *plant* (``sim.plant``) drawn from the scenario's plant profile: the
+ball, the kicker's law on a moving ball, the camera and radio, each robot's drive and kicker.
+The AIs never see it: they are built from the nominal models only, as a team starts before it
+has measured its robots.
+
 Randomness: one ``np.random.default_rng(seed)`` spawned into independent child generators, one
-each for the simulator (kick errors, vision noise) and the start jitter. Same scenario and
-seed, same episode, bit for bit.
+each for the simulator (kick errors, vision noise) and the start jitter; the plant has its own
+seed (``plant_seed``). Same scenario, seed and plant seed, same episode, bit for bit.
 """
 
 from __future__ import annotations
@@ -22,11 +27,12 @@ import numpy as np
 
 from .. import recording
 from ..errors import ConfigError
-from ..experiments.scenario import Scenario
+from ..experiments.scenario import ENGINES, Scenario
 from ..kick_model import RedirectModel
 from ..opponents.team import OpponentTeam
 from ..profiles import load_robot_profile, load_vision_profile
 from ..sim.config import RobotSpec, SimConfig
+from ..sim.plant import Plant, draw_plant, load_plant_profile
 from ..sim.simulator import Simulator
 from ..stp.team import PlayParams, TeamAI
 from ..world.ball_model import load_ball
@@ -78,29 +84,64 @@ def _play_params(s: Scenario) -> PlayParams:
                       b_control=s.b_control, play=s.play, positioning=s.positioning, **extra)
 
 
-def build(s: Scenario, seed: int):
-    """The simulator, both teams' world models and AIs, and the start poses, for ``s`` and ``seed``."""
+@dataclass(frozen=True, slots=True)
+class EpisodeSetup:
+    """Everything an episode runs: the engine on its plant, and each team's own AI."""
+
+    sim: object  #: the engine (``sim.Simulator`` or ``sim.rsim_backend.RsimEngine``) on ``plant``
+    blue_wm: WorldModel  #: our world model (nominal models: it never sees the plant)
+    team: TeamAI
+    yellow_wm: WorldModel | None
+    opponents: OpponentTeam
+    poses: object  #: ``runner.setup.StartPoses``
+    ours: object  #: our robots' nominal profile (what the AI believes)
+    plant: Plant  #: what the simulator is: hidden from both AIs, recorded in the result
+
+
+def make_engine(name: str, cfg: SimConfig, specs, rng: np.random.Generator):
+    """The physics engine ``name`` ("mujoco" or "rsim") on ``cfg`` and ``specs``."""
+    if name == "mujoco":
+        return Simulator(cfg, specs, rng)
+    if name == "rsim":
+        from ..sim.rsim_backend import RsimEngine  # needs rc-robosim (make rsim)
+
+        return RsimEngine(cfg, specs, rng)
+    raise ConfigError(f"unknown engine {name!r}; expected one of {list(ENGINES)}")
+
+
+def build(s: Scenario, seed: int, plant_seed: int | None = None) -> EpisodeSetup:
+    """The engine on its plant, both teams' world models and AIs, and the start poses.
+
+    The plant is drawn from the scenario's plant profile with ``plant_seed`` (default: ``seed``,
+    a new plant per episode); the AIs are built from the nominal models only, never from the
+    plant or the simulator's config (``tests/runner/test_plant_hidden.py`` checks it).
+    """
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
-        raise TypeError(f"seed must be an integer, got {seed!r}")
+        raise ConfigError(f"seed must be an integer, got {seed!r}")
     root = np.random.default_rng(int(seed))
     sim_rng, jitter_rng = root.spawn(2)
     fld = s.field
+    # What the AI believes: the nominal models, as a team knows them before it measures anything.
     ball = load_ball()
     ours = load_robot_profile(s.profile).limited(s.speed_limit)
     theirs = load_robot_profile(s.opponent_profile)
     redirect = RedirectModel()
     vision = load_vision_profile(s.vision)
-    cfg = SimConfig(field=fld, vision=vision, ball=ball, physics_dt=PHYSICS_DT,
-                    control_dt=CONTROL_DT, redirect=redirect)
-    specs = [RobotSpec("blue", ROLE_IDS[r], ours) for r in sorted(s.attackers)]
-    specs += [RobotSpec("yellow", i, theirs) for i in range(len(s.opponents))]
-    sim = Simulator(cfg, specs, sim_rng)
+    # What the simulator is: a plant drawn around the same nominal figures, from fresh copies.
+    nominal = [RobotSpec("blue", ROLE_IDS[r], load_robot_profile(s.profile).limited(s.speed_limit))
+               for r in sorted(s.attackers)]
+    nominal += [RobotSpec("yellow", i, load_robot_profile(s.opponent_profile)) for i in range(len(s.opponents))]
+    plant = draw_plant(load_plant_profile(s.plant), int(seed) if plant_seed is None else plant_seed,
+                       ball=load_ball(), vision=load_vision_profile(s.vision), robots=nominal)
+    cfg = SimConfig(field=fld, vision=plant.vision, ball=plant.ball, physics_dt=PHYSICS_DT,
+                    control_dt=CONTROL_DT, redirect=plant.redirect, kick_keeps_spin=plant.kick_keeps_spin)
+    sim = make_engine(s.engine, cfg, plant.specs(), sim_rng)
     poses = start_poses(s, jitter_rng, ours, ball)
     arrangement = {("blue", ROLE_IDS[r]): (p.x, p.y, p.theta) for r, p in poses.attackers.items()}
     arrangement.update({("yellow", i): (p.x, p.y, p.theta) for i, p in enumerate(poses.opponents)})
     sim.arrange(arrangement, ball=poses.ball)
     # Each team knows the nominal response of its own robots (radio delay, drive lag, limits), as a
-    # team measures it on its robots; never the simulator's random draws.
+    # team measures it on its robots; never the plant's draws.
     blue_wm = WorldModel(fld, ball, our_team="blue", attack_positive_x=True,
                          response=RobotResponse.of(ours, vision, period=CONTROL_DT))
     roles = {r: ROLE_IDS[r] for r in s.attackers}
@@ -111,23 +152,29 @@ def build(s: Scenario, seed: int):
     yellow_wm = (WorldModel(fld, ball, our_team="yellow", attack_positive_x=False,
                             response=RobotResponse.of(theirs, vision, period=CONTROL_DT))
                  if opponents.needs_world else None)
-    return sim, blue_wm, team, yellow_wm, opponents, poses, ours
+    return EpisodeSetup(sim, blue_wm, team, yellow_wm, opponents, poses, ours, plant)
 
 
-def run_episode(scenario: Scenario, seed: int, *, record: bool = False) -> EpisodeResult:
+def run_episode(scenario: Scenario, seed: int, *, record: bool = False, plant_seed: int | None = None) -> EpisodeResult:
     """Run one episode of ``scenario`` with ``seed``; with ``record`` also return its recording.
+
+    ``plant_seed``: which plant of the scenario's plant profile the simulator runs on (default:
+    ``seed``); the drawn truths are in ``metrics["plant"]``.
 
     Bad scenarios are refused before the run (``ConfigError``): the scenario parser checks the
     roles, kinds and placements; the jittered start poses and ``extra.team`` are checked here.
     """
     s = scenario
-    sim, blue_wm, team, yellow_wm, opponents, poses, ours = build(s, seed)
+    setup = build(s, seed, plant_seed)
+    sim, blue_wm, team, yellow_wm, opponents, ours = (setup.sim, setup.blue_wm, setup.team, setup.yellow_wm,
+                                                      setup.opponents, setup.ours)
     ref = Referee(timeout=s.timeout, kicker_offset=ours.kicker_offset, team="blue")
     doc = None
     if record:
         doc = recording.new_recording(s.field, {
             "scenario": s.name, "scenario_source": s.source, "seed": int(seed),
-            "scenario_table": scenario_table(s), "scenario_thetas": scenario_thetas(s)})
+            "scenario_table": scenario_table(s), "scenario_thetas": scenario_thetas(s),
+            "plant_seed": None if plant_seed is None else int(plant_seed)})
     max_steps = int(math.ceil(s.timeout / CONTROL_DT)) + 1
     commands: list = []
     last_roles: dict = {}
@@ -159,6 +206,8 @@ def run_episode(scenario: Scenario, seed: int, *, record: bool = False) -> Episo
             ref._end("timeout", "timeout", float(obs.time))
     metrics = ref.summary(b_pos_at or None)
     metrics["decisions"] = [d.to_dict() for d in team.decisions]
+    metrics["plant"] = setup.plant.to_dict()
+    metrics["engine"] = s.engine
     if doc is not None:
         doc["events"] = list(ref.events)
         doc["meta"].update(outcome=ref.outcome, failure=ref.failure, play=ref.play or blue.play,

@@ -34,7 +34,7 @@ def scenario_table(s: Scenario) -> dict:
         "opponents": [{"kind": o.kind, **place(o.start)} for o in s.opponents],
         "speeds": {"pass": s.speeds.pass_, "redirect": s.speeds.redirect, "shot": s.speeds.shot},
         "trials": s.trials, "seed": s.seed, "jitter": s.jitter, "timeout": s.timeout,
-        "extra": dict(s.extra),
+        "extra": dict(s.extra), "plant": s.plant, "plants": s.plants, "engine": s.engine,
     }
     if s.speed_limit is not None:
         t["speed_limit"] = s.speed_limit
@@ -105,6 +105,9 @@ def replay(doc_or_path: dict | str | Path):
     seed = meta.get("seed")
     if isinstance(seed, bool) or not isinstance(seed, int):
         raise rec.RecordingError(f"recording meta seed must be an integer, got {seed!r}")
-    result = run_episode(scenario_of(doc), seed, record=True)
+    plant_seed = meta.get("plant_seed")
+    if plant_seed is not None and (isinstance(plant_seed, bool) or not isinstance(plant_seed, int)):
+        raise rec.RecordingError(f"recording meta plant_seed must be an integer or null, got {plant_seed!r}")
+    result = run_episode(scenario_of(doc), seed, record=True, plant_seed=plant_seed)
     again = json.loads(_canon(result.recording))
     return result, compare(doc, again)

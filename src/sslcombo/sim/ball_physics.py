@@ -91,20 +91,45 @@ def measure(ball: TwoPhaseBall, dt: float, mu_s: float, mu_r: float, k: float,
     return (speed - v_switch) / t_switch, v_switch / speed, a_roll
 
 
-@functools.lru_cache(maxsize=32)
-def calibrate(ball: TwoPhaseBall, dt: float = 0.001) -> BallPhysics:
-    """Calibrated MuJoCo ball parameters for ``ball`` at physics step ``dt`` [s] (cached)."""
-    k = max(1.0 / ball.k_switch - 1.0, 0.05)
-    mu_s = 1.3 * ball.acc_slide / G
-    for _ in range(12):
-        mu_r = ball.acc_roll * ball.radius * (1.0 + k) / G
+def _solve(ball: TwoPhaseBall, dt: float, mu_s: float, k: float, iterations: int, relax: float):
+    """Fixed-point iteration on (mu_s, k, rolling scale) from a start point; ``relax`` in (0, 1]
+    damps each correction. Returns (BallPhysics or None, the best point seen as (err, mu_s, k, scale))."""
+    roll_scale = 1.0
+    best = None
+    for _ in range(iterations):
+        mu_r = roll_scale * ball.acc_roll * ball.radius * (1.0 + k) / G
         a_s, k_sw, a_r = measure(ball, dt, mu_s, mu_r, k)
         errs = (a_s / ball.acc_slide - 1.0, k_sw / ball.k_switch - 1.0, a_r / ball.acc_roll - 1.0)
-        if max(abs(e) for e in errs) < TOLERANCE:
-            return BallPhysics(mu_s, TORSIONAL, mu_r, k, (a_s, k_sw, a_r))
-        mu_s *= ball.acc_slide / a_s
-        k = max(0.05, k + (1.0 / ball.k_switch - 1.0 / k_sw))
-    raise ConfigError(f"ball calibration did not converge for {ball}: last measured acc_slide {a_s:.3f} m/s^2, "
+        worst = max(abs(e) for e in errs)
+        if best is None or worst < best[0]:
+            best = (worst, mu_s, k, roll_scale, (a_s, k_sw, a_r))
+        if worst < TOLERANCE:
+            return BallPhysics(mu_s, TORSIONAL, mu_r, k, (a_s, k_sw, a_r)), best
+        mu_s *= (ball.acc_slide / a_s) ** relax
+        k = max(0.05, k + relax * (1.0 / ball.k_switch - 1.0 / k_sw))
+        if abs(errs[2]) >= TOLERANCE:
+            roll_scale *= ball.acc_roll / a_r
+    return None, best
+
+
+@functools.lru_cache(maxsize=64)
+def calibrate(ball: TwoPhaseBall, dt: float = 0.001) -> BallPhysics:
+    """Calibrated MuJoCo ball parameters for ``ball`` at physics step ``dt`` [s] (cached).
+
+    The plain fixed-point iteration converges for most balls in a few steps; where the sliding
+    and the switch pull against each other (strong rolling friction beside weak sliding) it
+    oscillates, and a damped iteration from its best point takes over."""
+    k0 = max(1.0 / ball.k_switch - 1.0, 0.05)
+    found, best = _solve(ball, dt, 1.3 * ball.acc_slide / G, k0, 12, 1.0)
+    for relax in (0.5, 0.25):
+        if found is not None:
+            return found
+        found, best2 = _solve(ball, dt, best[1], best[2], 30, relax)
+        best = min(best, best2, key=lambda b: b[0])
+    if found is not None:
+        return found
+    a_s, k_sw, a_r = best[4]
+    raise ConfigError(f"ball calibration did not converge for {ball}: closest measured acc_slide {a_s:.3f} m/s^2, "
                       f"k_switch {k_sw:.3f}, acc_roll {a_r:.3f} m/s^2; are the figures physically consistent?")
 
 

@@ -58,6 +58,10 @@ class SimConfig:
     physics_dt: float = 0.001  #: [s] MuJoCo time step
     control_dt: float = 0.01  #: [s] one ``step()``; an integer multiple of physics_dt
     redirect: RedirectModel = dc_field(default_factory=RedirectModel)  #: kick on a moving ball
+    #: a kick sets only the ball's linear velocity and keeps its spin (grSim and rSim do this: a
+    #: redirected rolling ball then slides and bends towards its old direction); False: the kick
+    #: zeroes the spin (the ball starts sliding straight)
+    kick_keeps_spin: bool = False
     #: ball-floor MuJoCo friction (sliding [1], torsional [m], rolling [m]); None: calibrated to
     #: ``ball`` by ``sim.ball_physics.calibrate`` (docs/simulator.md). Setting it skips nothing else:
     #: the ball's inertia ratio still comes from the calibration.
@@ -82,6 +86,8 @@ class SimConfig:
             raise ConfigError(f"SimConfig.ball must be a TwoPhaseBall, got {type(self.ball).__name__}")
         if not isinstance(self.redirect, RedirectModel):
             raise ConfigError(f"SimConfig.redirect must be a RedirectModel, got {type(self.redirect).__name__}")
+        if not isinstance(self.kick_keeps_spin, bool):
+            raise ConfigError(f"SimConfig.kick_keeps_spin must be a bool, got {self.kick_keeps_spin!r}")
         for key in ("physics_dt", "control_dt"):
             v = getattr(self, key)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):

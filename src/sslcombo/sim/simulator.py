@@ -15,9 +15,10 @@ the face within ``SimConfig.kick_reach``; otherwise it is a touch. Vision captur
 their physics step and delivered after the profile's delay. Goals and outs are checked at the end
 of each period.
 
-A kick sets the ball's velocity (world frame, zero spin) to
-``v_robot + RedirectModel.outgoing(speed, heading, v_in - v_robot)``, where speed and heading
-carry the profile's random errors and ``v_in`` is the ball's velocity just before it reached the
+A kick sets the ball's velocity (world frame; zero spin, or its spin kept with
+``SimConfig.kick_keeps_spin``) to
+``v_robot + RedirectModel.outgoing(speed, heading, v_in - v_robot)``, where speed (times the robot's
+``kick_gain``) and heading carry the profile's random errors and ``v_in`` is the ball's velocity just before it reached the
 face (ON_CONTACT) or when the plate hits it (IMMEDIATE); commanded speeds above
 ``max_kick_speed`` are clamped with a warning.
 """
@@ -137,7 +138,13 @@ class Simulator:
         self._noisy_drive = bool((self._drive_sigma > 0).any())
         self._noise_steps = max(1, int(round(config.drive_noise_interval / self._dt)))
         self._next_noise = 0  # physics step of the next drive-error draw
-        self._err = np.zeros((n, 5))  # drive errors per robot (sim.limits.drive_response)
+        # drive errors per robot (sim.limits.drive_response): the persistent gain error of each
+        # robot's drive (forward, left, angular) plus the redrawn noise
+        self._gain_err = np.zeros((n, 5))
+        for col in (0, 3, 4):
+            self._gain_err[:, col] = arr("drive_gain") - 1.0
+        self._err = self._gain_err.copy()
+        self._kick_gain = arr("kick_gain")
         self._kick_delay_steps = np.array([int(round(p.kick_delay / self._dt)) for p in prof], dtype=np.int64)
         self._pending: list = []  # triggered kicks: [due step, i, speed, mode, v_in or None, trigger time]
         self.commands_sent = 0  #: robot commands (one per robot per step) that went over the radio
@@ -516,7 +523,7 @@ class Simulator:
         if self.n:
             sc = self._step_count
             if self._noisy_drive and sc >= self._next_noise:
-                self._err = self._drive_sigma[:, None] * self.rng.standard_normal((self.n, 5))
+                self._err = self._gain_err + self._drive_sigma[:, None] * self.rng.standard_normal((self.n, 5))
                 while self._next_noise <= sc:
                     self._next_noise += self._noise_steps
             drive_response(self._rq, self._rv, self._cmd, self._err, self._par, self.config.control_dt)
@@ -630,7 +637,7 @@ class Simulator:
         """Kick: set the ball's velocity by the redirect model, with the profile's speed and angle errors."""
         p = self.specs[i].profile
         e_speed, e_angle = self.rng.standard_normal(2)
-        speed = max(0.0, speed_cmd * (1.0 + p.kick_speed_sigma * e_speed)) if speed_cmd > 0 else 0.0
+        speed = max(0.0, speed_cmd * self._kick_gain[i] * (1.0 + p.kick_speed_sigma * e_speed)) if speed_cmd > 0 else 0.0
         x, y, th = (float(v) for v in self._rq[i])
         ang = th + p.kick_angle_sigma * e_angle
         n = np.array([math.cos(ang), math.sin(ang)])
@@ -644,9 +651,10 @@ class Simulator:
         c, s = math.cos(th), math.sin(th)
         ly = -s * (bx - x) + c * (by - y)
         lx = self._ko[i] + self._rb + 0.0005
+        spin = self.truth().ball_spin if self.config.kick_keeps_spin else (0.0, 0.0, 0.0)
         d.qpos[0:3] = (x + c * lx - s * ly, y + s * lx + c * ly, self._rb)
-        d.qpos[3:7] = (1.0, 0.0, 0.0, 0.0)
-        d.qvel[0:6] = (out[0], out[1], 0.0, 0.0, 0.0, 0.0)
+        d.qpos[3:7] = (1.0, 0.0, 0.0, 0.0)  # with the identity orientation the spin is in the world frame
+        d.qvel[0:6] = (out[0], out[1], 0.0, float(spin[0]), float(spin[1]), float(spin[2]))
         self._last_kick[i] = self.time
         sp = self.specs[i]
         self._last_touch = sp.key
