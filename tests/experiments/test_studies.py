@@ -31,3 +31,27 @@ def test_opponents_study_forces_each_play(tmp_path):
         assert rec["play"] == e["play"]  # the forced play is the one that ran
     assert (tmp_path / "study" / "opponents.md").read_text().count("| experiment-") == 6
     assert (tmp_path / "study" / "opponents.png").exists()
+
+
+def test_engines_study_runs_each_test_bed_on_its_own_plants(tmp_path):
+    from sslcombo.experiments.engines_study import engines
+
+    beds = (("mujoco exact", "exact", "mujoco"), ("mujoco varied", "varied", "mujoco"))
+    doc = engines(tmp_path, RunOptions(trials=4, workers=2, record=0, progress=False, plants=2), beds=beds)
+    assert len(doc["experiments"]) == 3 * 2
+    by = {(e["experiment"], e["test_bed"]): e for e in doc["experiments"]}
+    for (n, bed), e in by.items():
+        assert e["errors"] == 0 and e["measured"]["trials"] == 4
+        assert e["config"]["plant"] == ("varied" if "varied" in bed else "exact")
+        recs = [json.loads(x) for x in (tmp_path / e["journal"]).read_text().splitlines()[1:]]
+        if "varied" in bed:
+            # trial i on plant i % 2: two plants, each with its own seed, recorded with every trial
+            assert sorted({(r["plant_index"], r["plant_seed"]) for r in recs})[0][0] == 0
+            assert len({r["plant_seed"] for r in recs}) == 2
+            assert all(r["metrics"]["plant"]["seed"] == r["plant_seed"] for r in recs)
+        else:
+            assert all("plant_seed" not in r and r["metrics"]["plant"]["profile"] == "exact" for r in recs)
+        if e["redirect_error_abs_deg"] is not None:
+            assert e["redirect_error_abs_deg"]["median"] >= 0
+    md = (tmp_path / "study" / "engines.md").read_text()
+    assert md.count("| experiment-") == 3 and "mujoco varied" in md

@@ -14,6 +14,7 @@ import click
 
 from ..errors import SslComboError
 from .backends import BACKENDS
+from .scenario import ENGINES
 
 
 def _common(default_trials: int | None, trials_help: str):
@@ -33,6 +34,14 @@ def _common(default_trials: int | None, trials_help: str):
             click.option("--record", type=click.IntRange(min=0), default=6, show_default=True,
                          help="Trials per scenario recorded for the trajectory plots."),
             click.option("--progress/--no-progress", default=True, show_default=True, help="Show a progress bar."),
+            click.option("--plant", type=click.Choice(_plant_names()), default=None,
+                         help="The simulator's plant profile, hidden from the AI [default: each scenario's own, "
+                              "'exact' unless it says]."),
+            click.option("--plants", type=click.IntRange(min=0), default=None,
+                         help="Plants drawn per scenario; trial i runs on plant i % N; 0: a new plant every "
+                              "trial [default: the scenario's, 10]."),
+            click.option("--engine", type=click.Choice(ENGINES), default=None,
+                         help="Physics engine [default: the scenario's, mujoco]; rsim needs `make rsim`."),
         ]
         for o in reversed(opts):
             f = o(f)
@@ -40,13 +49,20 @@ def _common(default_trials: int | None, trials_help: str):
     return deco
 
 
-def _options(trials, workers, backend, scheduler, seed, fresh, record, progress):
+def _plant_names() -> list[str]:
+    from ..data import load_table
+
+    return sorted(load_table("plants.toml"))
+
+
+def _options(trials, workers, backend, scheduler, seed, fresh, record, progress, plant=None, plants=None,
+             engine=None):
     from .batch import RunOptions
 
     if scheduler and backend != "dask":
         raise click.BadParameter("--scheduler needs --backend dask", param_hint="--scheduler")
     return RunOptions(trials=trials, workers=workers, backend=backend, scheduler=scheduler, seed=seed,
-                      fresh=fresh, record=record, progress=progress)
+                      fresh=fresh, record=record, progress=progress, plant=plant, plants=plants, engine=engine)
 
 
 def _guard(f):
@@ -85,7 +101,7 @@ def _console():
 @click.option("--out", type=click.Path(file_okay=False), default="results", show_default=True,
               help="Output directory.")
 @_guard
-def reproduce(trials, workers, backend, scheduler, seed, fresh, record, progress, out):
+def reproduce(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine, out):
     """Reproduce the paper's Table 1: the three experiments, side by side with the paper.
 
     Writes OUT/table1.json, OUT/table1.md and OUT/experiment-N-trajectories.png; the trials
@@ -93,7 +109,7 @@ def reproduce(trials, workers, backend, scheduler, seed, fresh, record, progress
     """
     from .table1 import reproduce as run
 
-    opts = _options(trials, workers, backend, scheduler, seed, fresh, record, progress)
+    opts = _options(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine)
     con = _console()
     doc = run(out, opts, console=con)
     con.print(f"wrote {Path(out) / 'table1.json'}, {Path(out) / 'table1.md'} and "
@@ -107,7 +123,8 @@ def reproduce(trials, workers, backend, scheduler, seed, fresh, record, progress
 @click.option("--out", type=click.Path(file_okay=False), default="results/run", show_default=True,
               help="Output directory.")
 @_guard
-def run(scenario_file, trials, workers, backend, scheduler, seed, fresh, record, progress, out):
+def run(scenario_file, trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine,
+        out):
     """Run any scenario file (or a shipped scenario's name) for N trials.
 
     Writes OUT/result.json (the same format as table1.json), OUT/result.md and a trajectory
@@ -118,7 +135,7 @@ def run(scenario_file, trials, workers, backend, scheduler, seed, fresh, record,
     from .scenario import load_scenario
 
     s = load_scenario(scenario_file)
-    opts = _options(trials, workers, backend, scheduler, seed, fresh, record, progress)
+    opts = _options(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine)
     sets, w, b = run_many([s], out, opts)
     doc = write_results(sets, out, "result", workers=w, backend=b, title=f"Success rate: {s.name}")
     con = _console()
@@ -138,10 +155,10 @@ def _study_command(name: str, default_trials: int, doc: str):
     @click.option("--out", type=click.Path(file_okay=False), default="results", show_default=True,
                   help="Output directory (files go to OUT/study/).")
     @_guard
-    def cmd(trials, workers, backend, scheduler, seed, fresh, record, progress, out):
+    def cmd(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine, out):
         from .studies import STUDIES, run_studies
 
-        opts = _options(trials, workers, backend, scheduler, seed, fresh, record, progress)
+        opts = _options(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine)
         names = list(STUDIES) if name == "all" else [name]
         docs = run_studies(names, out, opts)
         click.echo(f"wrote {', '.join(names)} to {Path(out) / 'study'}/")
@@ -158,3 +175,39 @@ _study_command("angle", 100, "Success rate against the redirect angle at B (0-12
 _study_command("distance", 100, "Success rate against the pass distance A-B, both modes.")
 _study_command("opponents", 100, "Shot vs direct pass vs 1-2-3 against an active goalie and an interceptor.")
 _study_command("all", 100, "Every study.")
+
+
+@study.command(name="engines")
+@_common(400, "Trials per experiment on each MuJoCo test bed (drawn plants: trial i on plant i % --plants).")
+@click.option("--rsim-trials", type=click.IntRange(min=1), default=100, show_default=True,
+              help="Trials per experiment on rSim (slower than our simulator).")
+@click.option("--beds", default=None, metavar="LIST",
+              help="Comma-separated test beds to run [default: all of: mujoco exact, mujoco varied, "
+                   "mujoco grsim-like, mujoco rsim-like, rsim].")
+@click.option("--out", type=click.Path(file_okay=False), default="results", show_default=True,
+              help="Output directory (files go to OUT/study/).")
+@_guard
+def engines_cmd(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine,
+                rsim_trials, beds, out):
+    """Experiments 1-3 on MuJoCo with each plant profile and on rSim: the AI on test beds it does not know."""
+    from .backends import make_backend
+    from .engines_study import TEST_BEDS, engines
+
+    if plant is not None or engine is not None:
+        raise click.BadParameter("the engines study runs every test bed; use --beds to choose", param_hint="--plant")
+    chosen = TEST_BEDS
+    if beds:
+        names = [b.strip() for b in beds.split(",") if b.strip()]
+        known = {b[0]: b for b in TEST_BEDS}
+        bad = [b for b in names if b not in known]
+        if bad:
+            raise click.BadParameter(f"unknown test beds {bad}; expected some of {list(known)}", param_hint="--beds")
+        chosen = tuple(known[b] for b in names)
+    opts = _options(trials, workers, backend, scheduler, seed, fresh, record, progress, None, plants, None)
+    be = make_backend(opts.backend, opts.workers, opts.scheduler)
+    try:
+        doc = engines(out, opts, backend=be, rsim_trials=rsim_trials, beds=chosen)
+    finally:
+        be.close()
+    click.echo(f"wrote {Path(out) / 'study' / 'engines.json'} and engines.md")
+    _fail_on_errors(doc)
