@@ -9,6 +9,13 @@ component reversed and damped, plus most of its tangential component::
 
 ``v_in`` is the ball's velocity relative to the robot. The simulator applies this model; the AI
 inverts it (``heading_for``) to aim a redirect. Both read the same ``RedirectModel``.
+
+A *settled* model (``settled=True``, made by ``sslcombo calibrate``) describes the ball after it
+has settled into rolling, as the launch velocity of an equivalent fresh kick
+(``kick_gain * kick_speed * n - normal_damping * v_in_n + tangential_keep * v_in_t``, which then
+slides and rolls by the ball model): a kick that keeps the ball's rolling spin bends it back
+towards its incoming direction, which moves both factors outside [0, 1] (docs/calibration.md).
+The default model is the physical one with ``kick_gain`` 1, exactly as before.
 """
 
 from __future__ import annotations
@@ -20,19 +27,30 @@ import numpy as np
 
 from .errors import ConfigError
 
+#: allowed factors of a physical model (the simulator's law) and of a settled (calibrated) one
+PHYSICAL_RANGES = {"normal_damping": (0.0, 1.0), "tangential_keep": (0.0, 1.0), "kick_gain": (0.05, 2.0)}
+SETTLED_RANGES = {"normal_damping": (-1.5, 1.5), "tangential_keep": (0.0, 2.5), "kick_gain": (0.05, 2.0)}
+
 
 @dataclass(frozen=True, slots=True)
 class RedirectModel:
     """Factors of the redirect model. Dimensionless."""
 
-    normal_damping: float = 0.2  #: fraction of the incoming normal component, reversed
-    tangential_keep: float = 0.9  #: fraction of the incoming tangential component kept
+    normal_damping: float = 0.2  #: [1] fraction of the incoming normal component, reversed
+    tangential_keep: float = 0.9  #: [1] fraction of the incoming tangential component kept
+    kick_gain: float = 1.0  #: [1] outgoing kick part / kick speed (a calibrated model's fit; 1: physical)
+    #: the factors describe the settled ball (a calibration's fit) and may lie in SETTLED_RANGES
+    settled: bool = False
 
     def __post_init__(self) -> None:
-        for key in ("normal_damping", "tangential_keep"):
+        if not isinstance(self.settled, bool):
+            raise ConfigError(f"redirect model settled must be a bool, got {self.settled!r}")
+        ranges = SETTLED_RANGES if self.settled else PHYSICAL_RANGES
+        for key, (lo, hi) in ranges.items():
             v = getattr(self, key)
-            if not (isinstance(v, (int, float)) and math.isfinite(v) and 0.0 <= v <= 1.0):
-                raise ConfigError(f"redirect model {key} must be in [0, 1], got {v!r}")
+            if not (isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and lo <= v <= hi):
+                what = "settled redirect model" if self.settled else "redirect model"
+                raise ConfigError(f"{what} {key} must be in [{lo:g}, {hi:g}], got {v!r}")
 
     def outgoing(self, kick_speed: float, heading, v_in) -> np.ndarray:
         """Outgoing ball velocity [m/s] (2,) for a kick of ``kick_speed`` [m/s] along unit ``heading``."""
@@ -40,7 +58,7 @@ class RedirectModel:
         n = n / np.linalg.norm(n)
         v = np.asarray(v_in, dtype=float)
         vn = float(v @ n) * n
-        return kick_speed * n - self.normal_damping * vn + self.tangential_keep * (v - vn)
+        return (self.kick_gain * kick_speed) * n - self.normal_damping * vn + self.tangential_keep * (v - vn)
 
     def heading_for(self, kick_speed: float, v_in, target_dir) -> float | None:
         """The heading angle [rad] that sends the ball along ``target_dir``, or None if none can.

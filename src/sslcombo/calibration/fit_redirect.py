@@ -1,0 +1,300 @@
+"""Redirects seen by vision: each one's incoming and outgoing ball, and the models fitted to them.
+
+**One redirect.** The pass is fitted as a straight kick with the calibrated ball (``fit_launch``);
+the contact is where that line meets the plane a ball radius in front of the redirecting robot's
+kicker face, which gives the incoming velocity ``v_in``. The outgoing ball is fitted from the
+contact on with the two-phase ball *with spin*: the kick sets the velocity ``v_out``; the ball
+still spins as if rolling at ``spin * v_in`` (0: the kick zeroes the spin, 1: it keeps a rolling
+ball's spin, as grSim and rSim do), so its contact point slips at ``v_out - spin * v_in`` and
+friction pulls the ball along minus that slip at ``acc_slide`` until it rolls, after
+``(1 - k_switch) |slip| / acc_slide``, at ``k v_out + (1 - k) spin v_in``: the *settled*
+velocity, bent towards the incoming direction; then it rolls straight at ``acc_roll``. The
+*launch-equivalent* velocity ``settled / k_switch`` is the fresh kick that the AI's two-phase
+model would turn into the same rolling ball. The tail of the track after the slide also gives a
+model-free settled direction, which the hold-out tests use.
+
+**The models.** ``MODELS`` are the candidates, each fitted by robust least squares to all
+redirects' (achieved kick, heading, ``v_in``) -> velocity and compared by k-fold cross-validation
+on the settled direction (``cross_validate``); ``docs/calibration.md`` has the figures.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import least_squares
+
+from ..errors import ConfigError
+from ..kick_model import PHYSICAL_RANGES, SETTLED_RANGES, RedirectModel
+from ..world.ball_model import TwoPhaseBall
+from .fit_ball import KickData, fit_launch
+from .tracks import Series
+
+SPIN_BOUNDS = (0.0, 1.5)  #: [1] spin kept through the kick, as a share of the incoming rolling spin
+TAIL_MIN = 8  #: detections needed after the slide for a model-free settled direction
+TAIL_SPAN = 0.2  #: [m] and the distance they must span
+VELOCITY_SCALE = 0.08  #: [m/s] soft-L1 scale of the model fits
+
+
+@dataclass(frozen=True, slots=True)
+class RedirectData:
+    """One redirect as seen: the pass, the redirecting robot, its kick, the ball's detections."""
+
+    passer: tuple[str, int]
+    robot: tuple[str, int]  #: the redirecting robot
+    commanded: float  #: [m/s] its commanded kick
+    kick: float  #: [m/s] its achieved kick (the kicker calibration)
+    pose: tuple[float, float, float]  #: x, y [m], theta [rad] of the robot (its detections before the contact)
+    kick_window: tuple[float, float]  #: [s] the control step whose feedback said it kicked
+    pass_kick: KickData  #: the pass: the ball at rest, the passer's kick window, detections until the contact
+    outgoing: Series  #: detections from the contact on
+    face: float  #: [m] kicker offset + ball radius: the ball's centre at contact, in front of the robot's centre
+
+
+@dataclass(frozen=True, slots=True)
+class RedirectSample:
+    """One redirect, measured."""
+
+    kick: float  #: [m/s] achieved kick
+    heading: np.ndarray  #: (2,) unit kicker normal
+    v_in: np.ndarray  #: [m/s] (2,) incoming velocity at the contact
+    v_out: np.ndarray  #: [m/s] (2,) outgoing velocity just after the kick
+    spin: float  #: [1] spin kept (0..1.5)
+    v_settled: np.ndarray  #: [m/s] (2,) velocity when the ball rolls again
+    v_launch: np.ndarray  #: [m/s] (2,) the launch-equivalent fresh kick (settled / k_switch)
+    settle_time: float  #: [s] from the kick to rolling
+    tail_angle: float  #: [rad] model-free direction of the track after the slide (nan: too short)
+    rms: float  #: [m] rms position residual of the outgoing fit
+    incidence: float  #: [rad] angle between the reversed incoming ball and the kicker normal
+    redirect_angle: float  #: [rad] angle between the reversed incoming ball and the settled ball
+
+    @property
+    def settled_angle(self) -> float:
+        """[rad] the measured settled direction: the tail's when there is one, else the fit's."""
+        if math.isfinite(self.tail_angle):
+            return self.tail_angle
+        return math.atan2(self.v_settled[1], self.v_settled[0])
+
+
+def spin_positions(ball: TwoPhaseBall, p_c, v_out, w_in, tau) -> np.ndarray:
+    """[m] (n, 2) positions ``tau`` [s] after a kick at ``p_c`` to ``v_out`` with the spin of a ball rolling at ``w_in``."""
+    tau = np.maximum(np.asarray(tau, dtype=float), 0.0)
+    v_out, w_in = np.asarray(v_out, dtype=float), np.asarray(w_in, dtype=float)
+    slip = v_out - w_in
+    s = math.hypot(slip[0], slip[1])
+    if s < 1e-9:
+        t_sl, acc = 0.0, np.zeros(2)
+    else:
+        t_sl = s * (1.0 - ball.k_switch) / ball.acc_slide
+        acc = -ball.acc_slide * slip / s
+    ts = np.minimum(tau, t_sl)[:, None]
+    p = np.asarray(p_c, dtype=float) + v_out * ts + 0.5 * acc * ts * ts
+    v_set = v_out + acc * t_sl
+    sp = math.hypot(v_set[0], v_set[1])
+    if sp > 1e-9:
+        tr = np.clip(tau - t_sl, 0.0, sp / ball.acc_roll)[:, None]
+        p = p + (v_set / sp) * (sp * tr - 0.5 * ball.acc_roll * tr * tr)
+    return p
+
+
+def contact(ball: TwoPhaseBall, data: RedirectData):
+    """(contact time [s], contact point [m], incoming velocity [m/s]) from the pass's fitted line."""
+    k = data.pass_kick
+    launch = fit_launch(ball, k)
+    u = np.array([math.cos(launch.angle), math.sin(launch.angle)])
+    x, y, th = data.pose
+    n = np.array([math.cos(th), math.sin(th)])
+    un = float(u @ n)
+    if un > -0.05:
+        raise ConfigError(f"redirect by {data.robot}: the pass does not come at the kicker face (u.n = {un:.2f})")
+    s = (data.face - float((k.rest - np.array([x, y])) @ n)) / un
+    t_c = launch.t0 + float(ball.time_to_distance(launch.speed, s))
+    speed = float(ball.speed_after_distance(launch.speed, s))
+    if not (math.isfinite(t_c) and speed > 0.05):
+        raise ConfigError(f"redirect by {data.robot}: the pass stops {s:.2f} m short of the robot")
+    return t_c, k.rest + u * s, u * speed
+
+
+def measure(ball: TwoPhaseBall, data: RedirectData, scale: float = 0.004) -> RedirectSample:
+    """Fit one redirect's incoming and outgoing ball."""
+    t_c, p_c, v_in = contact(ball, data)
+    tr = data.outgoing
+    keep = tr.t > t_c + 0.012
+    t, xy = tr.t[keep] - t_c, tr.xy[keep]
+    if len(t) < 10:
+        raise ConfigError(f"redirect by {data.robot}: only {len(t)} detections of the outgoing ball")
+    j = min(len(t) - 1, 5)
+    v0 = (xy[j] - xy[0]) / max(t[j] - t[0], 1e-3)
+
+    def residuals(p):
+        return (spin_positions(ball, p[0:2], p[2:4], p[4] * v_in, t) - xy).ravel()
+
+    best = None
+    for spin in (0.2, 0.9):
+        r = least_squares(residuals, [p_c[0], p_c[1], v0[0], v0[1], spin],
+                          bounds=([-np.inf] * 4 + [SPIN_BOUNDS[0]], [np.inf] * 4 + [SPIN_BOUNDS[1]]),
+                          loss="soft_l1", f_scale=scale, x_scale=[0.005, 0.005, 0.05, 0.05, 0.1], max_nfev=200)
+        if best is None or r.cost < best.cost:
+            best = r
+    p = best.x
+    v_out, spin = p[2:4], float(p[4])
+    slip = v_out - spin * v_in
+    t_sl = float(np.linalg.norm(slip)) * (1.0 - ball.k_switch) / ball.acc_slide
+    v_set = ball.k_switch * v_out + (1.0 - ball.k_switch) * spin * v_in
+    tail = t > t_sl + 0.05
+    tail_angle = math.nan
+    if tail.sum() >= TAIL_MIN:
+        seg = xy[tail]
+        d = seg[-1] - seg[0]
+        if math.hypot(d[0], d[1]) >= TAIL_SPAN:
+            centred = seg - seg.mean(axis=0)
+            axis = np.linalg.svd(centred, full_matrices=False)[2][0]
+            axis = axis if axis @ d > 0 else -axis
+            tail_angle = math.atan2(axis[1], axis[0])
+    x, y, th = data.pose
+    n = np.array([math.cos(th), math.sin(th)])
+    back = -v_in / np.linalg.norm(v_in)
+    err = np.linalg.norm(residuals(p).reshape(-1, 2), axis=1)
+    return RedirectSample(data.kick, n, v_in, v_out, spin, v_set, v_set / ball.k_switch, t_sl, tail_angle,
+                          float(np.sqrt(np.mean(err ** 2))), _angle_between(back, n), _angle_between(back, v_set))
+
+
+def signed_angle(a, b) -> float:
+    """[rad] the angle from vector ``a`` to vector ``b``, in [-pi, pi]."""
+    return math.atan2(a[0] * b[1] - a[1] * b[0], a[0] * b[0] + a[1] * b[1])
+
+
+def _angle_between(a, b) -> float:
+    return abs(signed_angle(a, b))
+
+
+# -- the models ---------------------------------------------------------------------------------
+def _design(samples) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Columns kick * n, -v_n, v_t (each (N, 2)) of the linear redirect law."""
+    n = np.stack([s.heading for s in samples])
+    v = np.stack([s.v_in for s in samples])
+    vn = np.sum(v * n, axis=1)[:, None] * n
+    kick = np.array([s.kick for s in samples])[:, None] * n
+    return kick, -vn, v - vn
+
+
+def _fit_linear(samples, target: np.ndarray, ranges: dict, fixed_gain: bool) -> np.ndarray:
+    """(gain, normal damping, tangential keep) of ``target`` ~ gain kick n - d v_n + t v_t, within ``ranges``."""
+    kick, mvn, vt = _design(samples)
+    keys = ("kick_gain", "normal_damping", "tangential_keep")
+    lo = [ranges[k][0] for k in keys]
+    hi = [ranges[k][1] for k in keys]
+    if fixed_gain:
+        lo[0], hi[0] = 1.0 - 1e-9, 1.0 + 1e-9
+
+    def residuals(p):
+        return (p[0] * kick + p[1] * mvn + p[2] * vt - target).ravel()
+
+    x0 = np.clip([1.0, 0.2, 0.8], np.array(lo) + 1e-9, np.array(hi) - 1e-9)
+    r = least_squares(residuals, x0, bounds=(lo, hi), loss="soft_l1", f_scale=VELOCITY_SCALE)
+    return r.x
+
+
+@dataclass(frozen=True, slots=True)
+class FittedModel:
+    """One candidate fitted to a set of redirects: what it predicts for the launch-equivalent velocity."""
+
+    name: str
+    model: RedirectModel  #: the law the AI would invert (settled for every candidate but "immediate")
+    bend: float  #: [1] the bend term folded into it (0: none)
+    correction: np.ndarray | None = None  #: "table": coefficients of the direction correction [rad]
+
+    def predict(self, samples) -> np.ndarray:
+        """[m/s] (N, 2) predicted launch-equivalent velocities."""
+        out = np.stack([self.model.outgoing(s.kick, s.heading, s.v_in) for s in samples])
+        if self.correction is not None:
+            a = _features(samples) @ self.correction
+            c, s_ = np.cos(a), np.sin(a)
+            out = np.stack([c * out[:, 0] - s_ * out[:, 1], s_ * out[:, 0] + c * out[:, 1]], axis=1)
+        return out
+
+
+def _features(samples) -> np.ndarray:
+    """Smooth terms of the direction correction: 1, incidence, incidence^2, |v_in| / kick, and their product."""
+    inc = np.array([s.incidence for s in samples])
+    ratio = np.array([np.linalg.norm(s.v_in) / max(s.kick, 0.1) for s in samples])
+    return np.stack([np.ones_like(inc), inc, inc * inc, ratio, inc * ratio], axis=1)
+
+
+def _signed(a) -> np.ndarray:
+    return np.remainder(np.asarray(a) + math.pi, 2 * math.pi) - math.pi
+
+
+def fit_model(name: str, samples, k_switch: float) -> FittedModel:
+    """Fit candidate ``name`` (one of ``MODELS``) to ``samples``."""
+    if len(samples) < 4:
+        raise ConfigError(f"the redirect fit needs at least 4 redirects, got {len(samples)}")
+    launch = np.stack([s.v_launch for s in samples])
+    if name == "immediate":
+        g, d, t = _fit_linear(samples, np.stack([s.v_out for s in samples]), PHYSICAL_RANGES, True)
+        return FittedModel(name, RedirectModel(float(d), float(t), 1.0), 0.0)
+    if name == "settled":
+        g, d, t = _fit_linear(samples, launch, SETTLED_RANGES, False)
+        return FittedModel(name, RedirectModel(float(d), float(t), float(g), settled=True), 0.0)
+    if name == "physical+bend":
+        g, d, t = _fit_linear(samples, np.stack([s.v_out for s in samples]), PHYSICAL_RANGES, False)
+        base = RedirectModel(float(d), float(t), float(g))
+        pred = np.stack([base.outgoing(s.kick, s.heading, s.v_in) for s in samples])
+        v = np.stack([s.v_in for s in samples])
+        b = float(np.clip(np.sum((launch - pred) * v) / max(float(np.sum(v * v)), 1e-9), 0.0, 1.0))
+        model = RedirectModel(float(np.clip(d - b, *SETTLED_RANGES["normal_damping"])),
+                              float(np.clip(t + b, *SETTLED_RANGES["tangential_keep"])), float(g), settled=True)
+        return FittedModel(name, model, b)
+    if name == "settled+table":
+        base = fit_model("settled", samples, k_switch)
+        pred = base.predict(samples)
+        err = _signed(np.arctan2(launch[:, 1], launch[:, 0]) - np.arctan2(pred[:, 1], pred[:, 0]))
+        x = _features(samples)
+        coef = np.linalg.lstsq(x.T @ x + 1e-3 * np.eye(x.shape[1]), x.T @ err, rcond=None)[0]
+        return FittedModel(name, base.model, 0.0, coef)
+    raise ConfigError(f"unknown redirect model {name!r}; expected one of {list(MODELS)}")
+
+
+MODELS = ("immediate", "settled", "physical+bend", "settled+table")  #: the candidates, in the docs' order
+
+
+@dataclass(frozen=True, slots=True)
+class Score:
+    """A candidate's held-out errors against the measured settled direction and speed."""
+
+    name: str
+    rms_deg: float  #: [deg] rms direction error
+    p95_deg: float  #: [deg] 95th percentile of |direction error|
+    max_deg: float  #: [deg]
+    speed_rms: float  #: [1] rms relative error of the settled speed
+    n: int  #: held-out redirects
+
+
+def direction_errors(fitted: FittedModel, samples) -> tuple[np.ndarray, np.ndarray]:
+    """([rad] signed settled-direction errors, [1] relative settled-speed errors) of ``fitted`` on ``samples``."""
+    pred = fitted.predict(samples)
+    meas = np.array([s.settled_angle for s in samples])
+    ang = _signed(np.arctan2(pred[:, 1], pred[:, 0]) - meas)
+    launch = np.stack([s.v_launch for s in samples])
+    speed = np.linalg.norm(pred, axis=1) / np.linalg.norm(launch, axis=1) - 1.0
+    return ang, speed
+
+
+def cross_validate(name: str, samples, k_switch: float, folds: int, order: np.ndarray) -> Score:
+    """k-fold held-out errors of candidate ``name``; fold ``f`` holds out ``order[f::folds]``."""
+    n = len(samples)
+    folds = max(2, min(folds, n // 2))
+    ang, spd = [], []
+    for f in range(folds):
+        test = order[f::folds]
+        train = np.setdiff1d(order, test)
+        fitted = fit_model(name, [samples[i] for i in train], k_switch)
+        a, s = direction_errors(fitted, [samples[i] for i in test])
+        ang.append(a)
+        spd.append(s)
+    a = np.degrees(np.abs(np.concatenate(ang)))
+    s = np.concatenate(spd)
+    return Score(name, float(np.sqrt(np.mean(a ** 2))), float(np.percentile(a, 95)), float(a.max()),
+                 float(np.sqrt(np.mean(s ** 2))), int(len(a)))
