@@ -41,8 +41,16 @@ class RedirectModel:
     kick_gain: float = 1.0  #: [1] outgoing kick part / kick speed (a calibrated model's fit; 1: physical)
     #: the factors describe the settled ball (a calibration's fit) and may lie in SETTLED_RANGES
     settled: bool = False
+    #: [1] share of the incoming ball's rolling spin the kick keeps (grSim, rSim: 1; a kick that
+    #: resets the spin: 0). With spin the kicked ball slides with its contact point slipping
+    #: against the old spin and bends towards its incoming direction until it rolls; the AI's
+    #: aim (``stp.skills.spin_aim``) predicts that path. 0 keeps the plain model, bit for bit.
+    spin_kept: float = 0.0
 
     def __post_init__(self) -> None:
+        v = self.spin_kept
+        if not (isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and 0.0 <= v <= 1.0):
+            raise ConfigError(f"redirect model spin_kept must be in [0, 1], got {v!r}")
         if not isinstance(self.settled, bool):
             raise ConfigError(f"redirect model settled must be a bool, got {self.settled!r}")
         ranges = SETTLED_RANGES if self.settled else PHYSICAL_RANGES

@@ -3,12 +3,13 @@
 The redirect is the exact inverse of the shared ``sslcombo.kick_model.RedirectModel`` (the
 model the simulator applies). With ``c = normal_damping + tangential_keep`` the model reads::
 
-    v_out = v_c + (kick - c (v . n)) n + tangential_keep * v     (v = v_ball - v_c)
+    v_out = v_c + (g kick - c (v . n)) n + tangential_keep * v     (v = v_ball - v_c, g = kick_gain)
 
 where ``v_c`` is the velocity of the robot's body at the contact point (the simulator adds it,
 as a moving kicker carries the ball along). For a wanted outgoing velocity ``S d`` (speed
 ``S``, unit direction ``d``) put ``w = S d - v_c - tangential_keep v``: the heading is
-``n = unit(w)`` and the kick ``|w| + c (v . n)`` -- closed form. For a given kick speed (a clamped or prescribed kick) the outgoing speed ``S`` is
+``n = unit(w)`` and the kick ``(|w| + c (v . n)) / g`` -- closed form (a calibrated, *settled*
+model may have ``c`` < 0 and ``tangential_keep`` > 1: the same algebra holds). For a given kick speed (a clamped or prescribed kick) the outgoing speed ``S`` is
 found by bisection on that closed form. Both agree with ``RedirectModel.heading_for`` (tests
 check it to 1e-6 rad) but cost microseconds instead of its ~1.8 ms grid search, which alone
 would exceed the AI's frame budget; when the closed form has no answer the skill falls back to
@@ -82,7 +83,7 @@ def _heading_and_kick(model: RedirectModel, v: np.ndarray, d: np.ndarray, s: flo
     if w < 1e-12:
         return math.atan2(d[1], d[0]), 0.0, 0.0
     vn = (v[0] * wx + v[1] * wy) / w
-    return math.atan2(wy, wx), w + c * vn, vn
+    return math.atan2(wy, wx), (w + c * vn) / model.kick_gain, vn
 
 
 def _error(model: RedirectModel, kick: float, heading: float, v: np.ndarray, d: np.ndarray,
@@ -143,12 +144,12 @@ def aim_for_kick(model: RedirectModel, v_ball, target_dir, kick_speed: float, v_
     # ball hitting the back of the robot is one). Bracket them on a grid, refine each, keep the
     # physical one: the ball meets the kicker face (v.n < 0), heading nearest the target.
     k, c = model.tangential_keep, model.normal_damping + model.tangential_keep
-    hi = 2.0 * (kick_speed + c * math.hypot(v[0], v[1]) + math.hypot(vc[0], vc[1])) + 1.0
+    hi = 2.0 * (model.kick_gain * kick_speed + abs(c) * math.hypot(v[0], v[1]) + math.hypot(vc[0], vc[1])) + 1.0
     grid = np.linspace(0.0, hi, 65)
     wx = grid * d[0] - vc[0] - k * v[0]
     wy = grid * d[1] - vc[1] - k * v[1]
     w = np.maximum(np.hypot(wx, wy), 1e-12)
-    f = w + c * (v[0] * wx + v[1] * wy) / w - kick_speed
+    f = (w + c * (v[0] * wx + v[1] * wy) / w) / model.kick_gain - kick_speed
     idx = np.nonzero((f[:-1] < 0) != (f[1:] < 0))[0]
     base = math.atan2(d[1], d[0])
     best = None  # ((front contact, -|heading - target angle|), heading, v.n)

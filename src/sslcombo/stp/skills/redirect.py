@@ -38,6 +38,7 @@ from .ball_path import BallPath, ball_path
 from .base import (SkillContext, SkillOutput, as_tuple, command, find_robot, heading_vector, require_point, stop,
                    wrap_angle)
 from .meeting import ControlMode, Meeting, along_line_meeting, perpendicular_meeting
+from .spin_aim import aim_with_spin
 from .motion_step import drive_to
 
 
@@ -123,13 +124,22 @@ class Redirect:
         if math.hypot(d[0], d[1]) < 1e-6:
             d = np.asarray(v_ball, dtype=float) if np.any(v_ball) else np.array([1.0, 0.0])
         vb = np.asarray(v_ball, dtype=float)
+        model, kmax = ctx.redirect, ctx.profile.max_kick_speed
         if p.kick_speed is not None:
-            return aim_for_kick(ctx.redirect, vb, d, min(p.kick_speed, ctx.profile.max_kick_speed), v_contact)
-        if p.arrival_speed is not None:
-            dist = math.hypot(d[0], d[1])
-            want = float(ctx.ball.kick_speed_for(dist, p.arrival_speed))
-            return aim_for_speed(ctx.redirect, vb, d, max(want, 1e-3), ctx.profile.max_kick_speed, v_contact)
-        return aim_for_kick(ctx.redirect, vb, d, ctx.profile.max_kick_speed, v_contact)
+            def plain(direction):
+                return aim_for_kick(model, vb, direction, min(p.kick_speed, kmax), v_contact)
+        elif p.arrival_speed is not None:
+            want = max(float(ctx.ball.kick_speed_for(math.hypot(d[0], d[1]), p.arrival_speed)), 1e-3)
+
+            def plain(direction):
+                return aim_for_speed(model, vb, direction, want, kmax, v_contact)
+        else:
+            def plain(direction):
+                return aim_for_kick(model, vb, direction, kmax, v_contact)
+        if model.spin_kept > 0.0 and math.hypot(vb[0], vb[1]) > 0.05:
+            # the incoming pass rolls by the time it reaches a receiver: its spin is its velocity
+            return aim_with_spin(model, ctx.ball, plain, vb, v_contact, point, point + d, model.spin_kept * vb)
+        return plain(d)
 
     def _pre_aim(self, spot: np.ndarray, target: np.ndarray, passer) -> RedirectAim:
         """The aim for the pass we expect: from ``passer`` to the spot at ``expected_pass_speed``."""
