@@ -27,6 +27,7 @@ from .tracks import Series
 
 BALL_BOUNDS = ((0.3, 60.0), (0.02, 5.0), (0.3, 0.95))  #: acc_slide, acc_roll [m/s^2], k_switch [1]
 SLIDE_STARTS = (2.5, 5.0, 14.0)  #: [m/s^2] starting sliding decelerations of the multi-start
+OUTLIER = 3.5  #: [robust sigmas] a kick this far off the kicker's first fit is dropped
 OFFSET_P = 0.01  #: an offset is kept when an F-test rejects "no offset" at this level
 
 
@@ -138,22 +139,39 @@ def fit_ball(kicks: list[KickData], scale: float = 0.004) -> BallResult:
 
 
 def fit_kicker(commanded, achieved) -> KickerResult:
-    """``achieved = gain * commanded`` (+ ``offset`` when it lowers the residual clearly) [m/s]."""
+    """``achieved = gain * commanded`` (+ ``offset`` when it lowers the residual clearly) [m/s].
+
+    A kick more than ``OUTLIER`` robust sigmas off the first fit (a kick the plate met badly) is
+    dropped before the final fit, at most a quarter of them.
+    """
     c = np.asarray(commanded, dtype=float)
     v = np.asarray(achieved, dtype=float)
+    if len(c) >= 5:
+        g = float(np.median(v / c))
+        res = v - g * c
+        sigma = 1.4826 * float(np.median(np.abs(res - np.median(res))))
+        bad = np.argsort(-np.abs(res))[: len(c) // 4]
+        bad = bad[np.abs(res[bad]) > OUTLIER * max(sigma, 1e-9)]
+        keep = np.setdiff1d(np.arange(len(c)), bad)
+        c, v = c[keep], v[keep]
+        return _kicker_fit(c, v, len(keep) + len(bad))
+    return _kicker_fit(c, v, len(c))
+
+
+def _kicker_fit(c: np.ndarray, v: np.ndarray, kicks: int) -> KickerResult:
     if len(c) < 2 or np.ptp(c) <= 0:
         if len(c) < 1:
             raise ConfigError("a kicker fit needs at least one kick")
         g = float(np.sum(c * v) / np.sum(c * c))
-        return KickerResult(g, 0.0, float(np.sqrt(np.mean((v - g * c) ** 2))), len(c))
+        return KickerResult(g, 0.0, float(np.sqrt(np.mean((v - g * c) ** 2))), kicks)
     g0 = float(np.sum(c * v) / np.sum(c * c))
     ss0 = float(np.sum((v - g0 * c) ** 2))
     g1, o1 = np.polyfit(c, v, 1)
     ss1 = float(np.sum((v - g1 * c - o1) ** 2))
     dof = len(c) - 2
     if len(np.unique(c)) >= 3 and ss1 > 0 and (ss0 - ss1) / (ss1 / dof) > f_dist.ppf(1.0 - OFFSET_P, 1, dof):
-        return KickerResult(float(g1), float(o1), math.sqrt(ss1 / len(c)), len(c))
-    return KickerResult(g0, 0.0, math.sqrt(ss0 / len(c)), len(c))
+        return KickerResult(float(g1), float(o1), math.sqrt(ss1 / len(c)), kicks)
+    return KickerResult(g0, 0.0, math.sqrt(ss0 / len(c)), kicks)
 
 
 def fit_launch(ball: TwoPhaseBall, kick: KickData, scale: float = 0.004) -> KickFit:

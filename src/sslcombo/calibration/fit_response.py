@@ -5,8 +5,10 @@ arrives ``command_delay`` later, the velocity moves by ``1 - exp(-period / time_
 way to ``gain`` times the command (world frame at the robot's heading, within the profile's
 speed, acceleration and braking limits, which a team knows and which are not fitted) and is held
 until the next command. The positions it predicts at the frames' capture times are fitted to the
-robot's detections by robust least squares (soft-L1: lost packets and the drive's own random
-error make outliers), after a coarse scan over the delay (the cost is not convex in it).
+robot's detections as *displacements over ``LAG`` s* (the drive's own random error, a few per cent
+redrawn every ~0.1 s, makes the positions a random walk about the model: their differences over a
+short lag have independent errors, the positions do not) by robust least squares (soft-L1: lost
+packets make outliers), after a coarse scan over the delay (the cost is not convex in it).
 The detections are on the capture clock, the commands on the bed's clock: where the two agree
 (simulators) the delay is the radio's alone; the vision delay is in the frames themselves.
 """
@@ -27,6 +29,7 @@ DELAY_SCAN = np.arange(0.0, 0.201, 0.01)  #: [s] delays of the coarse scan
 TAU_BOUNDS = (0.002, 0.5)  #: [s] drive time constant
 GAIN_BOUNDS = (0.5, 1.5)  #: [1]
 DELAY_BOUNDS = (0.0, 0.3)  #: [s]
+LAG = 0.05  #: [s] displacements between detections about this far apart are fitted
 
 
 @dataclass(frozen=True, slots=True)
@@ -47,8 +50,8 @@ class ResponseResult:
     command_delay: float  #: [s] from sending a command to the robot acting on it
     time_constant: float  #: [s] first-order lag of the drive
     gain: float  #: [1] achieved / commanded velocity
-    rms: float  #: [m] rms position residual
-    median_abs: float  #: [m] median absolute position residual
+    rms: float  #: [m] rms residual of the displacements over ``LAG``
+    median_abs: float  #: [m] median absolute residual
 
 
 def predicted_positions(data: StepData, limits: RobotResponse, delay: float, tau: float, gain: float,
@@ -74,7 +77,7 @@ def predicted_positions(data: StepData, limits: RobotResponse, delay: float, tau
     return p0 + np.where(inside[:, None], out, 0.0)
 
 
-def fit_response(data: StepData, limits: RobotResponse, scale: float = 0.003) -> ResponseResult:
+def fit_response(data: StepData, limits: RobotResponse, scale: float = 0.002) -> ResponseResult:
     """Fit (command delay, time constant, gain) of one robot; ``limits``: its nominal limits and period."""
     tr = data.track
     if len(tr) < 30:
@@ -86,23 +89,28 @@ def fit_response(data: StepData, limits: RobotResponse, scale: float = 0.003) ->
     before = tr.t < data.sends[moving[0]]
     p0 = np.median(tr.xy[before], axis=0) if before.sum() >= 3 else tr.xy[0]
 
-    def residuals(p):
-        pos = predicted_positions(data, limits, p[0], math.exp(p[1]), p[2], p[3:5], theta)
-        return (pos - tr.xy).ravel()
+    j = np.searchsorted(tr.t, tr.t + LAG)
+    i = np.flatnonzero(j < len(tr))
+    j = j[i]
+    moved = tr.xy[j] - tr.xy[i]
 
-    lo = [DELAY_BOUNDS[0], math.log(TAU_BOUNDS[0]), GAIN_BOUNDS[0], -np.inf, -np.inf]
-    hi = [DELAY_BOUNDS[1], math.log(TAU_BOUNDS[1]), GAIN_BOUNDS[1], np.inf, np.inf]
+    def residuals(p):
+        pos = predicted_positions(data, limits, p[0], math.exp(p[1]), p[2], p0, theta)
+        return (pos[j] - pos[i] - moved).ravel()
+
+    lo = [DELAY_BOUNDS[0], math.log(TAU_BOUNDS[0]), GAIN_BOUNDS[0]]
+    hi = [DELAY_BOUNDS[1], math.log(TAU_BOUNDS[1]), GAIN_BOUNDS[1]]
 
     def robust_cost(p):
         r = residuals(p) / scale
         return float(np.sum(np.sqrt(1.0 + r * r) - 1.0))
 
-    scan = [(robust_cost([d, math.log(0.04), 1.0, p0[0], p0[1]]), d) for d in DELAY_SCAN]
+    scan = [(robust_cost([d, math.log(0.04), 1.0]), d) for d in DELAY_SCAN]
     best = None
     for _, d in sorted(scan)[:2]:
         for tau in (0.015, 0.06):
-            r = least_squares(residuals, [d, math.log(tau), 1.0, p0[0], p0[1]], bounds=(lo, hi), loss="soft_l1",
-                              f_scale=scale, x_scale=[0.01, 0.5, 0.05, 0.005, 0.005], max_nfev=100)
+            r = least_squares(residuals, [d, math.log(tau), 1.0], bounds=(lo, hi), loss="soft_l1",
+                              f_scale=scale, x_scale=[0.01, 0.5, 0.05], max_nfev=100)
             if best is None or r.cost < best.cost:
                 best = r
     p = best.x

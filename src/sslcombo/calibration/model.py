@@ -119,7 +119,8 @@ class RedirectFit:
     bend: float  #: [1] spin bend b: settled ~ immediate + b v_in (0: the kick zeroes the spin)
     spin_kept: float  #: [1] median spin kept through the kick (share of the incoming rolling spin)
     redirects: int  #: redirects fitted
-    missed: int  #: passes the robot touched without kicking, or that missed it
+    missed: int  #: trials without a measurement: the pass missed the face, the kicker did not fire, a fit failed
+    skipped: int  #: grid points not tried: no front contact can give them, or no layout fits the field
     incidence_min: float  #: [deg] range of the angle between the reversed incoming ball and the kicker normal
     incidence_max: float  #: [deg]
     angle_min: float  #: [deg] range of the redirect angle (reversed incoming ball to settled ball)

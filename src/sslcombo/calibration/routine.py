@@ -46,7 +46,9 @@ from .tracks import VisionLog, until_slow
 
 Progress = Callable[[str, int, int], None]
 BALL_RADIUS = TwoPhaseBall().radius  #: [m] the league's ball (a team knows it)
+STILL = 1.0  #: [s] robots and ball lie still this long before the first step command (the camera's noise)
 REST = 0.35  #: [s] the ball and robots lie still this long after a placement (plus the vision delay)
+MAX_INCIDENCE = math.radians(75.0)  #: [rad] redirects planned to meet the face more obliquely are skipped
 KICK_TRIES = 4  #: an IMMEDIATE kick is re-sent this often when no feedback says it fired (lost packets)
 
 
@@ -54,11 +56,11 @@ KICK_TRIES = 4  #: an IMMEDIATE kick is re-sent this often when no feedback says
 class Plan:
     """How much the routine measures. Speeds [m/s], times [s], angles [deg]."""
 
-    step_speeds: tuple[float, ...] = (0.25, 0.7)  #: step command amplitudes (capped at the profile's max speed)
+    step_speeds: tuple[float, ...] = (0.25, 0.5, 0.75)  #: step command amplitudes (capped at the profile's max speed)
     step_on: float = 0.7  #: [s] each step command lasts this long ...
     step_off: float = 0.6  #: [s] ... then the robot is told to stop for this long
     kick_speeds: tuple[float, ...] = (1.5, 2.5, 3.25, 4.0)  #: straight kicks (capped at the max kick)
-    kick_repeats: int = 1  #: per robot and speed
+    kick_repeats: int = 2  #: per robot and speed
     slow_cut: float = 0.9  #: [m/s] ball tracks end where the ball falls below this (see docs)
     redirect_angles: tuple[float, ...] = (20.0, 35.0, 50.0, 65.0, 80.0, 95.0, 110.0)
     redirect_in_speeds: tuple[float, ...] = (1.0, 1.75, 2.5)  #: incoming speed at the contact
@@ -196,11 +198,12 @@ def calibrate(bed: TestBed, profile: RobotProfile, rng: np.random.Generator, *, 
     for d in redirects:
         try:
             samples.append(fit_redirect.measure(ball, d))
-        except ConfigError:
-            missed += 1
+        except ConfigError as exc:
+            missed.append(f"not measured: {exc}")
     if len(samples) < 8:
         raise ConfigError(f"only {len(samples)} redirects could be measured; expected at least 8 (raise the budget)")
-    redirect = redirect_fit(samples, ball, plan, missed, rng)
+    skipped = sum(1 for m in missed if m in ("infeasible", "no layout"))
+    redirect = redirect_fit(samples, ball, plan, len(missed) - skipped, skipped, rng)
     report("fit redirects", 1, 1)
     speeds = [f.speed for f in ball_res.kicks]
     ball_fit = BallFit(ball, len(kicks), float(min(speeds)), float(max(speeds)), plan.slow_cut, ball_res.rms,
@@ -239,7 +242,7 @@ def run_steps(drv: Driver, area: Area, profile: RobotProfile, plan: Plan, report
     dirs = ((1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0))
     segments = [(s * f, s * l) for s in speeds for f, l in dirs]
     n_on, n_off = int(round(plan.step_on / bed.control_dt)), int(round(plan.step_off / bed.control_dt))
-    schedule = [(0.0, 0.0)] * int(round(0.5 / bed.control_dt))
+    schedule = [(0.0, 0.0)] * int(round(STILL / bed.control_dt))
     for seg in segments:
         schedule += [seg] * n_on + [(0.0, 0.0)] * n_off
     batches = [bed.robots[i:i + len(cells)] for i in range(0, len(bed.robots), len(cells))]
@@ -259,7 +262,7 @@ def run_steps(drv: Driver, area: Area, profile: RobotProfile, plan: Plan, report
                 report("response", b * len(schedule) + j, len(batches) * len(schedule))
         drv.wait(drv.delay + 0.05)
         if rest is None:
-            rest = (t0 + 0.05, t0 + 0.5)
+            rest = (t0 + 0.05, t0 + STILL)
         arr = np.array(sends)
         for k in batch:
             data[k] = StepData(k, arr, np.array(schedule), drv.log.robot(k, t0 + 0.02, bed.time), len(segments))
@@ -268,7 +271,7 @@ def run_steps(drv: Driver, area: Area, profile: RobotProfile, plan: Plan, report
 
 
 def vision_fit(log: VisionLog, rest: tuple[float, float], robots) -> VisionFit:
-    """The camera's rate, delay, dropped frames, ball misses and noise, from frames with everything still."""
+    """The camera's rate, delay, dropped frames and ball misses (all frames), and its noise (everything still in ``rest``)."""
     fr = log.frames()
     if len(fr) < 20:
         raise ConfigError(f"only {len(fr)} vision frames were delivered; expected a camera at >= 20 Hz")
@@ -276,8 +279,7 @@ def vision_fit(log: VisionLog, rest: tuple[float, float], robots) -> VisionFit:
     per = float(np.median(dt[dt > 0]))
     gaps = np.diff(fr[:, 0])
     drop = float(np.sum(np.maximum(gaps - 1, 0)) / max(float(fr[-1, 0] - fr[0, 0]), 1.0))
-    still = (fr[:, 1] >= rest[0]) & (fr[:, 1] <= rest[1])
-    miss = float(np.mean(fr[still, 4] == 0)) if still.any() else 0.0
+    miss = float(np.mean(fr[:, 4] == 0))  # the ball is in view on the whole field
     ball = log.ball(*rest)
     sig_b = _robust_sigma(ball.xy) if len(ball) >= 5 else 0.0
     sig_r = [_robust_sigma(log.robot(k, *rest).xy) for k in robots if len(log.robot(k, *rest)) >= 5]
@@ -319,17 +321,18 @@ def run_kicks(drv: Driver, area: Area, profile: RobotProfile, plan: Plan, report
 # -- stage 3: redirects ---------------------------------------------------------------------------
 def _redirect_stage(drv, area, profile, plan, report, complete, ball, kickers, rng):
     out: list = []
-    missed = [0]
+    missed: list = []
     try:
         run_redirects(drv, area, profile, plan, report, out, ball, kickers, rng, missed)
     except OutOfBudget:
         complete = False
-    return out, missed[0], complete
+    return out, missed, complete
 
 
 def run_redirects(drv: Driver, area: Area, profile: RobotProfile, plan: Plan, report: Progress, out: list,
                   ball: TwoPhaseBall, kickers: dict, rng: np.random.Generator, missed: list) -> None:
-    """Passes kicked on by a robot armed on contact, over the plan's grid; appends ``RedirectData``."""
+    """Passes kicked on by a robot armed on contact, over the plan's grid; appends ``RedirectData``
+    (and to ``missed`` why a trial gave none)."""
     bed = drv.bed
     nominal = RedirectModel()
     grid = [(a, s, c) for _ in range(plan.redirect_repeats) for a in plan.redirect_angles
@@ -346,11 +349,14 @@ def run_redirects(drv: Driver, area: Area, profile: RobotProfile, plan: Plan, re
         kick = kickers[robot].achieved(min(c_r, profile.max_kick_speed))
         back = np.array([math.cos(angle), math.sin(angle)])
         heading = nominal.heading_for(kick, -s_in * back, (1.0, 0.0))
-        if heading is None:
-            missed[0] += 1
+        incidence = math.inf if heading is None else abs(angle - heading)
+        if incidence > MAX_INCIDENCE:
+            missed.append("infeasible")  # the ball would come from behind the kicker face
             report("redirects", i + 1, len(order))
             continue
-        distance = plan.pass_distance + rng.uniform(-0.2, 0.2)
+        # a glancing ball needs an accurate pass to meet the face: shorter passes there
+        short = min(1.0, max(0.6, math.cos(incidence) / math.cos(math.radians(45.0))))
+        distance = (plan.pass_distance + rng.uniform(-0.2, 0.2)) * short
         launch = float(ball.kick_speed_for(distance, s_in))
         c_p = min(kickers[passer].command_for(launch), profile.max_kick_speed)
         n = np.array([math.cos(heading), math.sin(heading)])
@@ -360,7 +366,7 @@ def run_redirects(drv: Driver, area: Area, profile: RobotProfile, plan: Plan, re
         length = float(ball.travel(v_out, watch)[0]) + 0.1
         lay = redirect_layout(area, angle, heading, distance, length, geometry, rng)
         if lay is None:
-            missed[0] += 1
+            missed.append("no layout")
             report("redirects", i + 1, len(order))
             continue
         poses = {passer: lay.passer, robot: lay.robot}
@@ -375,14 +381,14 @@ def run_redirects(drv: Driver, area: Area, profile: RobotProfile, plan: Plan, re
         if t_pass is not None:
             t_kick = _await_kick(drv, robot, arm, t_pass + float(ball.time_to_distance(launch, distance + 0.5)) + 0.5)
         if t_kick is None:
-            missed[0] += 1
+            missed.append("no pass" if t_pass is None else "no kick")
             report("redirects", i + 1, len(order))
             continue
         t_end = drv.watch_ball(t_kick, area, watch, None)
         pose_track = drv.log.robot(robot, t_place + 0.05, t_kick - 0.1)
         rest = drv.log.ball(t_place + 0.05, t_send)
         if len(pose_track) < 3 or len(rest) < 3:
-            missed[0] += 1
+            missed.append("not seen")
             continue
         th = math.atan2(float(np.mean(np.sin(pose_track.theta))), float(np.mean(np.cos(pose_track.theta))))
         xy = np.median(pose_track.xy, axis=0)
@@ -411,7 +417,8 @@ def _await_kick(drv: Driver, robot, arm, deadline: float) -> float | None:
     return None
 
 
-def redirect_fit(samples, ball: TwoPhaseBall, plan: Plan, missed: int, rng: np.random.Generator) -> RedirectFit:
+def redirect_fit(samples, ball: TwoPhaseBall, plan: Plan, missed: int, skipped: int,
+                 rng: np.random.Generator) -> RedirectFit:
     """Every candidate's held-out score; the best expressible one refitted on all redirects."""
     order = rng.permutation(len(samples))
     scores = [fit_redirect.cross_validate(name, samples, ball.k_switch, plan.folds, order)
@@ -429,6 +436,6 @@ def redirect_fit(samples, ball: TwoPhaseBall, plan: Plan, missed: int, rng: np.r
     spd = [float(np.linalg.norm(s.v_in)) for s in samples]
     bends = [abs(fit_redirect.signed_angle(s.v_out, s.v_settled)) for s in samples]
     return RedirectFit(model, chosen.name, immediate, bend, float(np.median([s.spin for s in samples])), len(samples),
-                       missed, float(inc.min()), float(inc.max()), float(ang.min()), float(ang.max()), min(spd),
+                       missed, skipped, float(inc.min()), float(inc.max()), float(ang.min()), float(ang.max()), min(spd),
                        max(spd), float(np.median([s.settle_time for s in samples])), float(deg(np.median(bends))),
                        tuple(ModelScore(s.name, s.rms_deg, s.p95_deg, s.max_deg, s.speed_rms) for s in scores))
