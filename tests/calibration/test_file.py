@@ -22,7 +22,7 @@ def sample() -> Calibration:
     ball = BallFit(TwoPhaseBall(name="calibrated", acc_slide=3.9, acc_roll=0.41, k_switch=0.66), 12, 1.4, 4.1, 0.9,
                    0.002, 0.0015, False)
     kicker = (KickerFit("blue", 0, 0.97, 0.0, 0.08, 4), KickerFit("blue", 1, 1.03, 0.1, 0.05, 4))
-    redirect = RedirectFit(RedirectModel(-0.3, 1.2, 0.96, settled=True), "settled", RedirectModel(0.2, 0.7), 0.45, 0.8,
+    redirect = RedirectFit(RedirectModel(-0.3, 1.2, 0.96, settled=True), "settled", RedirectModel(0.2, 0.7, spin_kept=0.9), 0.45, 0.8,
                            30, 5, 4, 10.0, 70.0, 18.0, 115.0, 0.9, 2.5, 0.25, 14.0,
                            (ModelScore("immediate", 15.0, 25.0, 27.0, 0.2), ModelScore("settled", 1.8, 3.0, 4.0, 0.04)))
     response = (ResponseFit("blue", 0, 0.009, 0.035, 0.05, 0.98, 0.0027, 8),

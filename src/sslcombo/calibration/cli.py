@@ -79,8 +79,8 @@ def summary(cal) -> str:
              f"{b.speed_min:.1f}-{b.speed_max:.1f} m/s, residual {b.rms * 1000:.1f} mm rms",
              f"redirect {r.chosen}: normal {r.model.normal_damping:+.3f}, tangential {r.model.tangential_keep:.3f}, "
              f"kick {r.model.kick_gain:.3f}; immediate {r.immediate.normal_damping:.2f} / "
-             f"{r.immediate.tangential_keep:.2f}, bend {r.bend:.2f} ({r.bend_deg:.0f} deg, settles in "
-             f"{r.settle_time:.2f} s)",
+             f"{r.immediate.tangential_keep:.2f} / {r.immediate.kick_gain:.2f}, spin kept "
+             f"{r.immediate.spin_kept:.2f} (bends {r.bend_deg:.0f} deg, settles in {r.settle_time:.2f} s)",
              f"          {r.redirects} redirects ({r.missed} missed, {r.skipped} skipped), redirect angle "
              f"{r.angle_min:.0f}-{r.angle_max:.0f} deg, incoming {r.speed_in_min:.1f}-{r.speed_in_max:.1f} m/s",
              "          held out (k-fold), settled direction: "

@@ -36,6 +36,9 @@ def embedded_bed(*, engine: str = "mujoco", plant: str = "exact", plant_seed: in
                        robots=nominal)
     cfg = SimConfig(field=fld, vision=drawn.vision, ball=drawn.ball, physics_dt=PHYSICS_DT, control_dt=CONTROL_DT,
                     redirect=drawn.redirect, kick_keeps_spin=drawn.kick_keeps_spin)
-    sim = make_engine(engine, cfg, drawn.specs(), rng)
+    try:
+        sim = make_engine(engine, cfg, drawn.specs(), rng)
+    except ImportError as exc:
+        raise ConfigError(f"engine {engine!r} is not available in this build ({exc}); rSim needs `make rsim`") from exc
     bed = EngineBed(sim, name=engine, field=fld, robots=[s.key for s in nominal], control_dt=CONTROL_DT)
     return bed, drawn

@@ -50,7 +50,7 @@ REDIRECT = {"chosen": ("str",), **{k: ("float", *SETTLED_RANGES[k], "") for k in
             "angle_min": ("float", 0.0, 180.0, "deg"), "angle_max": ("float", 0.0, 180.0, "deg"),
             "speed_in_min": ("float", 0.0, 20.0, "m/s"), "speed_in_max": ("float", 0.0, 20.0, "m/s"),
             "settle_time": ("float", 0.0, 10.0, "s"), "bend_deg": ("float", 0.0, 180.0, "deg")}
-IMMEDIATE = {k: ("float", *PHYSICAL_RANGES[k], "") for k in LAW}
+IMMEDIATE = {**{k: ("float", *PHYSICAL_RANGES[k], "") for k in LAW}, "spin_kept": ("float", 0.0, 1.0, "")}
 SCORE = {"name": ("str",), "rms_deg": ("float", 0.0, 180.0, "deg"), "p95_deg": ("float", 0.0, 180.0, "deg"),
          "max_deg": ("float", 0.0, 180.0, "deg"), "speed_rms": ("float", 0.0, 100.0, "")}
 
@@ -65,7 +65,7 @@ def to_dict(cal: Calibration) -> dict:
     r = cal.redirect
     redirect = {"chosen": r.chosen, **{k: getattr(r.model, k) for k in LAW},
                 **{k: getattr(r, k) for k in REDIRECT if k not in LAW and k != "chosen"},
-                "immediate": {k: getattr(r.immediate, k) for k in LAW},
+                "immediate": {k: getattr(r.immediate, k) for k in IMMEDIATE},
                 "scores": [{k: getattr(s, k) for k in SCORE} for s in r.scores]}
     return {"format": FORMAT, "format_version": FORMAT_VERSION, "measured": measured,
             "vision": {k: getattr(cal.vision, k) for k in VISION}, "ball": ball,
@@ -132,7 +132,8 @@ def from_dict(doc: dict, where: str = "calibration") -> Calibration:
     imm = _table(red, "immediate", IMMEDIATE, where, prefix="redirect.")
     scores = tuple(ModelScore(**s) for s in _array(red, "scores", SCORE, where, prefix="redirect."))
     settled = RedirectModel(*(r.pop(k) for k in LAW), settled=True)
-    redirect = RedirectFit(model=settled, immediate=RedirectModel(*(imm[k] for k in LAW)), scores=scores, **r)
+    redirect = RedirectFit(model=settled, immediate=RedirectModel(*(imm[k] for k in LAW), spin_kept=imm["spin_kept"]),
+                           scores=scores, **r)
     return Calibration(Measured(**{k: m.get(k) for k in MEASURED}), vision, BallFit(model, **b), kicker, redirect,
                        response)
 

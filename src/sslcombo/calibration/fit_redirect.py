@@ -13,7 +13,11 @@ velocity, bent towards the incoming direction; then it rolls straight at ``acc_r
 model would turn into the same rolling ball. The tail of the track after the slide also gives a
 model-free settled direction, which the hold-out tests use.
 
-**The models.** ``MODELS`` are the candidates, each fitted by robust least squares to all
+**The models.** ``MODELS`` are the candidates (``immediate``: the physical law fitted to the
+velocity just after the kick, no bend; ``settled``: the linear law fitted straight to the
+launch-equivalent velocity, factors free; ``physical+spin``: the physical law plus the spin kept,
+i.e. a bend ``b v_in`` with ``b = (1 - k) spin / k``, folded into a settled law; ``settled+table``:
+``settled`` plus a smooth correction of the direction over incidence and speed ratio), each fitted by robust least squares to all
 redirects' (achieved kick, heading, ``v_in``) -> velocity and compared by k-fold cross-validation
 on the settled direction (``cross_validate``); ``docs/calibration.md`` has the figures.
 """
@@ -205,6 +209,9 @@ class FittedModel:
     model: RedirectModel  #: the law the AI would invert (settled for every candidate but "immediate")
     bend: float  #: [1] the bend term folded into it (0: none)
     correction: np.ndarray | None = None  #: "table": coefficients of the direction correction [rad]
+    #: "physical+spin": the physical law of the velocity just after the kick, with the spin kept
+    #: (``spin_kept = bend k / (1 - k)``), for an aim that follows the bent path (``stp.skills.spin_aim``)
+    physical: RedirectModel | None = None
 
     def predict(self, samples) -> np.ndarray:
         """[m/s] (N, 2) predicted launch-equivalent velocities."""
@@ -238,15 +245,17 @@ def fit_model(name: str, samples, k_switch: float) -> FittedModel:
     if name == "settled":
         g, d, t = _fit_linear(samples, launch, SETTLED_RANGES, False)
         return FittedModel(name, RedirectModel(float(d), float(t), float(g), settled=True), 0.0)
-    if name == "physical+bend":
+    if name == "physical+spin":
         g, d, t = _fit_linear(samples, np.stack([s.v_out for s in samples]), PHYSICAL_RANGES, False)
         base = RedirectModel(float(d), float(t), float(g))
         pred = np.stack([base.outgoing(s.kick, s.heading, s.v_in) for s in samples])
         v = np.stack([s.v_in for s in samples])
-        b = float(np.clip(np.sum((launch - pred) * v) / max(float(np.sum(v * v)), 1e-9), 0.0, 1.0))
+        b_max = (1.0 - k_switch) / k_switch  # all of a rolling ball's spin kept
+        b = float(np.clip(np.sum((launch - pred) * v) / max(float(np.sum(v * v)), 1e-9), 0.0, b_max))
         model = RedirectModel(float(np.clip(d - b, *SETTLED_RANGES["normal_damping"])),
                               float(np.clip(t + b, *SETTLED_RANGES["tangential_keep"])), float(g), settled=True)
-        return FittedModel(name, model, b)
+        return FittedModel(name, model, b, physical=RedirectModel(float(d), float(t), float(g),
+                                                                  spin_kept=min(1.0, b / b_max)))
     if name == "settled+table":
         base = fit_model("settled", samples, k_switch)
         pred = base.predict(samples)
@@ -257,7 +266,7 @@ def fit_model(name: str, samples, k_switch: float) -> FittedModel:
     raise ConfigError(f"unknown redirect model {name!r}; expected one of {list(MODELS)}")
 
 
-MODELS = ("immediate", "settled", "physical+bend", "settled+table")  #: the candidates, in the docs' order
+MODELS = ("immediate", "settled", "physical+spin", "settled+table")  #: the candidates, in the docs' order
 
 
 @dataclass(frozen=True, slots=True)

@@ -9,6 +9,7 @@ routine). ``sslcombo calibrate`` makes one; ``calibration.file`` writes and read
   (``achieved(commanded)`` the other way round).
 * ``redirect.model`` -- a settled ``RedirectModel`` for ``heading_for`` / ``aim_for_kick``: its
   ``outgoing(achieved kick, n, v_in)`` is the launch-equivalent velocity of the *settled* ball.
+  ``redirect.immediate`` is the physical law with ``spin_kept``, for ``stp.skills.spin_aim``.
 * ``response_of(robot).response(profile, period)`` -- a ``RobotResponse`` with the measured radio
   delay and drive lag; ``.gain`` is the drive's achieved / commanded velocity.
 """
@@ -115,9 +116,11 @@ class RedirectFit:
 
     model: RedirectModel  #: the chosen candidate (settled; what the AI inverts)
     chosen: str  #: its name (``fit_redirect.MODELS``)
-    immediate: RedirectModel  #: the physical law fitted to the velocity just after the kick
-    bend: float  #: [1] spin bend b: settled ~ immediate + b v_in (0: the kick zeroes the spin)
-    spin_kept: float  #: [1] median spin kept through the kick (share of the incoming rolling spin)
+    #: the physical law fitted to the velocity just after the kick, with ``spin_kept`` (for an aim
+    #: that follows the bent path, ``stp.skills.spin_aim``)
+    immediate: RedirectModel
+    bend: float  #: [1] spin bend b: launch-equivalent ~ immediate + b v_in (0: the kick zeroes the spin)
+    spin_kept: float  #: [1] median over the redirects of the spin each kept (share of the incoming rolling spin)
     redirects: int  #: redirects fitted
     missed: int  #: trials without a measurement: the pass missed the face, the kicker did not fire, a fit failed
     skipped: int  #: grid points not tried: no front contact can give them, or no layout fits the field

@@ -428,8 +428,8 @@ def redirect_fit(samples, ball: TwoPhaseBall, plan: Plan, missed: int, skipped: 
     fitted = fit_redirect.fit_model(chosen.name, samples, ball.k_switch)
     model = fitted.model if fitted.model.settled else RedirectModel(
         fitted.model.normal_damping, fitted.model.tangential_keep, fitted.model.kick_gain, settled=True)
-    immediate = fit_redirect.fit_model("immediate", samples, ball.k_switch).model
-    bend = fit_redirect.fit_model("physical+bend", samples, ball.k_switch).bend
+    spun = fit_redirect.fit_model("physical+spin", samples, ball.k_switch)
+    immediate, bend = spun.physical, spun.bend
     deg = np.degrees
     inc = deg([s.incidence for s in samples])
     ang = deg([s.redirect_angle for s in samples])
