@@ -111,3 +111,14 @@ def test_save_refuses_what_it_could_not_load(tmp_path):
         save_calibration(bad, tmp_path / "c.toml")
     assert not (tmp_path / "c.toml").exists()
     assert from_dict(to_dict(cal)) == cal
+
+
+def test_the_data_type_imports_nothing_of_the_simulator_or_the_routine():
+    import subprocess
+    import sys
+
+    code = ("import sys, sslcombo.calibration as c; c.load_calibration; "
+            "bad = sorted(m for m in sys.modules if m.startswith(('sslcombo.sim', 'sslcombo.calibration.routine', "
+            "'sslcombo.calibration.embedded', 'mujoco', 'scipy'))); print(bad); sys.exit(1 if bad else 0)")
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert res.returncode == 0, res.stdout + res.stderr
