@@ -4,8 +4,10 @@ import pytest
 
 from truth import calibrated
 
-#: the plants the tests calibrate: a few of the varied profile and one grSim-like
-PLANTS = (("varied", 0), ("varied", 3), ("varied", 4), ("grsim-like", 0))
+#: the plants the tests calibrate: varied without (0) and with (3) the spin kept, and one grSim-like
+PLANTS = (("varied", 0), ("varied", 3), ("grsim-like", 0))
+#: more varied plants, for ``-m slow``
+SLOW_PLANTS = (("varied", 1), ("varied", 2), ("varied", 4), ("varied", 5))
 
 
 @pytest.fixture(scope="session")
