@@ -3,11 +3,12 @@
 Each plant is calibrated through a tripwire engine (the routine cannot read truth); the tests
 then compare with the plant's drawn numbers and with a fresh truth engine on the same plant.
 Tolerances are about twice the worst error measured over varied:0-5 and grsim-like:0
-(``tests/calibration/survey.py --test-plan``), except where noted. ``-m slow`` adds four more
-varied plants.
+(``tests/calibration/survey.py --test-plan``), except where noted.
+``SSLCOMBO_CALIBRATION_SWEEP=1 pytest -m slow tests/calibration`` adds four more varied plants.
 """
 
 import math
+import os
 
 import numpy as np
 import pytest
@@ -15,7 +16,9 @@ import pytest
 from conftest import PLANTS, SLOW_PLANTS
 from truth import ball_prediction_errors, redirect_truth_errors, robot_truth, rolling_deceleration
 
-ALL = [*PLANTS, *(pytest.param(*p, marks=pytest.mark.slow) for p in SLOW_PLANTS)]
+SWEEP = pytest.mark.skipif(not os.environ.get("SSLCOMBO_CALIBRATION_SWEEP"),
+                           reason="four more plants (~45 s): SSLCOMBO_CALIBRATION_SWEEP=1 pytest -m slow tests/calibration")
+ALL = [*PLANTS, *(pytest.param(*p, marks=[pytest.mark.slow, SWEEP]) for p in SLOW_PLANTS)]
 
 
 @pytest.mark.parametrize("name, seed", ALL)
