@@ -14,7 +14,7 @@ import numpy as np
 from ..errors import ConfigError
 from ..geometry.field import load_field
 from ..profiles import load_robot_profile, load_vision_profile
-from ..runner.episode import CONTROL_DT, PHYSICS_DT, make_engine
+from ..sim.engines import CONTROL_DT, PHYSICS_DT, make_engine
 from ..sim.config import RobotSpec, SimConfig
 from ..sim.plant import Plant, draw_plant, load_plant_profile
 from ..world.ball_model import load_ball

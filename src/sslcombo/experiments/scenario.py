@@ -24,6 +24,7 @@ PLAYS = ("auto", "shoot", "direct-pass", "123")
 OPPONENT_KINDS = ("stationary-goalie", "active-goalie", "interceptor", "stationary")
 ATTACKER_ROLES = ("A", "B", "C")
 ENGINES = ("mujoco", "rsim")  #: physics engines an episode can run on
+REDIRECT_AIMS = ("settled", "spin")  #: how a calibrated AI aims a kick on a moving ball
 
 
 @dataclass(frozen=True, slots=True)
@@ -80,6 +81,13 @@ class Scenario:
     #: plants drawn for a run: trial i runs on plant i % plants; 0: a new plant every trial
     plants: int = 10
     engine: str = "mujoco"  #: one of ENGINES
+    #: what our AI believes about its robots and ball: "" the nominal models; "auto" a calibration
+    #: made on each plant's own test bed before its trials (``calibration.auto``); or a
+    #: calibration file's path (``sslcombo calibrate``)
+    calibration: str = ""
+    #: which calibrated redirect law B and C aim with: "settled" (the linear law fitted to the
+    #: settled ball) or "spin" (the law at the kick plus the kept spin's bent path)
+    redirect_aim: str = "spin"
 
     @property
     def field(self) -> Field:
@@ -103,6 +111,7 @@ class Scenario:
             "speeds": {"pass": self.speeds.pass_, "redirect": self.speeds.redirect, "shot": self.speeds.shot},
             "trials": self.trials, "seed": self.seed, "jitter": self.jitter, "timeout": self.timeout,
             "source": self.source, "plant": self.plant, "plants": self.plants, "engine": self.engine,
+            "calibration": self.calibration, "redirect_aim": self.redirect_aim,
         }
 
 
@@ -145,6 +154,9 @@ def validate(s: Scenario) -> None:
     _choice("play", s.play, PLAYS)
     _choice("positioning", s.positioning, ("fixed", "play"))
     _choice("engine", s.engine, ENGINES)
+    _choice("redirect_aim", s.redirect_aim, REDIRECT_AIMS)
+    if not isinstance(s.calibration, str):
+        raise ConfigError(f"scenario {s.name!r}: calibration must be '', 'auto' or a file path, got {s.calibration!r}")
     plants = sorted(load_table("plants.toml"))
     if s.plant not in plants:
         raise ConfigError(f"scenario {s.name!r}: unknown plant profile {s.plant!r}; expected one of {plants}")
@@ -181,7 +193,7 @@ def parse(data: dict, source: str = "<dict>") -> Scenario:
     """Build and validate a Scenario from a parsed TOML table."""
     known = {"name", "description", "field", "profile", "opponent_profile", "speed_limit", "vision",
              "b_control", "play", "positioning", "robots", "opponents", "speeds", "trials", "seed",
-             "jitter", "timeout", "extra", "plant", "plants", "engine"}
+             "jitter", "timeout", "extra", "plant", "plants", "engine", "calibration", "redirect_aim"}
     unknown = set(data) - known
     if unknown:
         raise ConfigError(f"{source}: unknown keys {sorted(unknown)}; expected some of {sorted(known)}")
@@ -243,6 +255,8 @@ def parse(data: dict, source: str = "<dict>") -> Scenario:
         plant=str(data.get("plant", "exact")),
         plants=data.get("plants", 10),
         engine=str(data.get("engine", "mujoco")),
+        calibration=str(data.get("calibration", "")),
+        redirect_aim=str(data.get("redirect_aim", "spin")),
     )
     validate(s)
     return s

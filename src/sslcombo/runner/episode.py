@@ -27,13 +27,14 @@ import numpy as np
 
 from .. import recording
 from ..errors import ConfigError
-from ..experiments.scenario import ENGINES, Scenario
+from ..experiments.scenario import Scenario
 from ..kick_model import RedirectModel
 from ..opponents.team import OpponentTeam
 from ..profiles import load_robot_profile, load_vision_profile
 from ..sim.config import RobotSpec, SimConfig
+from ..sim.engines import CONTROL_DT, PHYSICS_DT, make_engine
 from ..sim.plant import Plant, draw_plant, load_plant_profile
-from ..sim.simulator import Simulator
+from ..stp.actuation import Actuation, RobotActuation
 from ..stp.team import PlayParams, TeamAI
 from ..world.ball_model import load_ball
 from ..world.model import WorldModel
@@ -42,8 +43,6 @@ from .outcome import Referee
 from .replay import scenario_table, scenario_thetas
 from .setup import ROLE_IDS, start_poses
 
-CONTROL_DT = 0.01  #: [s] control period (10 physics steps of 1 ms)
-PHYSICS_DT = 0.001  #: [s]
 
 
 @dataclass(frozen=True, slots=True)
@@ -98,15 +97,18 @@ class EpisodeSetup:
     plant: Plant  #: what the simulator is: hidden from both AIs, recorded in the result
 
 
-def make_engine(name: str, cfg: SimConfig, specs, rng: np.random.Generator):
-    """The physics engine ``name`` ("mujoco" or "rsim") on ``cfg`` and ``specs``."""
-    if name == "mujoco":
-        return Simulator(cfg, specs, rng)
-    if name == "rsim":
-        from ..sim.rsim_backend import RsimEngine  # needs rc-robosim (make rsim)
+def scenario_calibration(s: Scenario, plant_seed: int):
+    """The calibration our AI uses in scenario ``s`` on plant ``plant_seed`` (None: nominal models)."""
+    if not s.calibration:
+        return None
+    if s.calibration == "auto":
+        from ..calibration.auto import calibration_for
 
-        return RsimEngine(cfg, specs, rng)
-    raise ConfigError(f"unknown engine {name!r}; expected one of {list(ENGINES)}")
+        return calibration_for(engine=s.engine, plant=s.plant, plant_seed=None if s.plant == "exact" else int(plant_seed),
+                               field=s.field_name, profile=s.profile)
+    from ..calibration.file import load_calibration
+
+    return load_calibration(s.calibration)
 
 
 def build(s: Scenario, seed: int, plant_seed: int | None = None) -> EpisodeSetup:
@@ -121,12 +123,23 @@ def build(s: Scenario, seed: int, plant_seed: int | None = None) -> EpisodeSetup
     root = np.random.default_rng(int(seed))
     sim_rng, jitter_rng = root.spawn(2)
     fld = s.field
-    # What the AI believes: the nominal models, as a team knows them before it measures anything.
+    # What the AI believes: the nominal models, as a team knows them before it measures anything,
+    # or what it measured on this plant's test bed (a calibration: vision only, never the plant).
     ball = load_ball()
     ours = load_robot_profile(s.profile).limited(s.speed_limit)
     theirs = load_robot_profile(s.opponent_profile)
     redirect = RedirectModel()
     vision = load_vision_profile(s.vision)
+    our_ids = [ROLE_IDS[r] for r in sorted(s.attackers)]
+    response = RobotResponse.of(ours, vision, period=CONTROL_DT)
+    actuation = None
+    cal = scenario_calibration(s, int(seed) if plant_seed is None else plant_seed)
+    if cal is not None:
+        ball, redirect = cal.ball.model, (cal.redirect.model if s.redirect_aim == "settled" else cal.redirect.immediate)
+        response = {i: cal.response_of("blue", i).response(ours, CONTROL_DT) for i in our_ids}
+        actuation = Actuation({i: RobotActuation(cal.kicker_of("blue", i).gain, cal.kicker_of("blue", i).offset,
+                                                 cal.response_of("blue", i).gain) for i in our_ids},
+                              max_kick_speed=ours.max_kick_speed, max_speed=ours.max_speed)
     # What the simulator is: a plant drawn around the same nominal figures, from fresh copies.
     nominal = [RobotSpec("blue", ROLE_IDS[r], load_robot_profile(s.profile).limited(s.speed_limit))
                for r in sorted(s.attackers)]
@@ -140,12 +153,12 @@ def build(s: Scenario, seed: int, plant_seed: int | None = None) -> EpisodeSetup
     arrangement = {("blue", ROLE_IDS[r]): (p.x, p.y, p.theta) for r, p in poses.attackers.items()}
     arrangement.update({("yellow", i): (p.x, p.y, p.theta) for i, p in enumerate(poses.opponents)})
     sim.arrange(arrangement, ball=poses.ball)
-    # Each team knows the nominal response of its own robots (radio delay, drive lag, limits), as a
-    # team measures it on its robots; never the plant's draws.
-    blue_wm = WorldModel(fld, ball, our_team="blue", attack_positive_x=True,
-                         response=RobotResponse.of(ours, vision, period=CONTROL_DT))
+    # Each team knows the response of its own robots (radio delay, drive lag, limits): the nominal
+    # one, or the calibrated one; never the plant's draws.
+    blue_wm = WorldModel(fld, ball, our_team="blue", attack_positive_x=True, response=response)
     roles = {r: ROLE_IDS[r] for r in s.attackers}
-    team = TeamAI(fld, ours, ball, team="blue", params=_play_params(s), roles=roles, redirect=redirect, dt=CONTROL_DT)
+    team = TeamAI(fld, ours, ball, team="blue", params=_play_params(s), roles=roles, redirect=redirect, dt=CONTROL_DT,
+                  actuation=actuation)
     opponents = OpponentTeam(fld, theirs, ball, [o.kind for o in s.opponents],
                              [(p.x, p.y) for p in poses.opponents], team="yellow", world_attacks_positive_x=False,
                              dt=CONTROL_DT)
@@ -186,7 +199,7 @@ def run_episode(scenario: Scenario, seed: int, *, record: bool = False, plant_se
             if yellow_wm is not None:
                 yellow_wm.update(f)
         blue = team.tick(blue_wm.state(obs.time))
-        blue_wm.command_sent(blue.commands, obs.time)
+        blue_wm.command_sent(blue.intended, obs.time)
         yellow = opponents.tick(yellow_wm.state(obs.time) if yellow_wm is not None else None, obs.time)
         if yellow_wm is not None:
             yellow_wm.command_sent(yellow.commands, obs.time)

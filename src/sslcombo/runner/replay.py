@@ -35,6 +35,7 @@ def scenario_table(s: Scenario) -> dict:
         "speeds": {"pass": s.speeds.pass_, "redirect": s.speeds.redirect, "shot": s.speeds.shot},
         "trials": s.trials, "seed": s.seed, "jitter": s.jitter, "timeout": s.timeout,
         "extra": dict(s.extra), "plant": s.plant, "plants": s.plants, "engine": s.engine,
+        "calibration": s.calibration, "redirect_aim": s.redirect_aim,
     }
     if s.speed_limit is not None:
         t["speed_limit"] = s.speed_limit

@@ -17,6 +17,7 @@ from ..kick_model import RedirectModel
 from ..profiles import RobotProfile
 from ..world.ball_model import TwoPhaseBall
 from ..world.state import WorldState
+from .actuation import Actuation
 from .params import PlayParams
 from .play import Play, PlayStatus
 from .plays.common import PlayContext
@@ -40,6 +41,9 @@ class TeamOutput:
     tactics: dict  #: robot id -> tactic name
     roles: dict = field(default_factory=dict)  #: role name ("A", "B", "C") -> robot id
     step: str = ""  #: the play's current step
+    #: the commands as the skills meant them (achieved speeds), before the calibrated actuation
+    #: turned them into ``commands``; what the world model's response model should be told
+    intended: tuple = ()
 
 
 class TeamAI:
@@ -53,7 +57,7 @@ class TeamAI:
     def __init__(self, field, profile: RobotProfile, ball: TwoPhaseBall, team: str = "blue", *,
                  params: PlayParams = PlayParams(), roles: dict | None = None,
                  redirect: RedirectModel = RedirectModel(), dt: float = 0.01,
-                 opponent_profile: RobotProfile | None = None) -> None:
+                 opponent_profile: RobotProfile | None = None, actuation: Actuation | None = None) -> None:
         self.field = field
         self.team = team
         self.ctx = PlayContext(SkillContext(profile, ball, team, dt, redirect), params, opponent_profile)
@@ -62,6 +66,7 @@ class TeamAI:
         self.play: Play | None = None
         self.assignment: dict[str, int] = {}
         self._idle: dict[int, Hold] = {}
+        self.actuation = actuation  #: calibrated kickers and drives (None: sent as meant)
 
     @property
     def decisions(self) -> list[Decision]:
@@ -111,4 +116,6 @@ class TeamAI:
                 commands[r.robot_id] = o.command
                 tactics[r.robot_id] = hold.name
         roles = dict(self.assignment) if self.play is not None else dict(self.selector.roles)
-        return TeamOutput(tuple(commands[k] for k in sorted(commands)), debug, name, tactics, roles, step)
+        meant = tuple(commands[k] for k in sorted(commands))
+        sent = meant if self.actuation is None else tuple(self.actuation.command(c) for c in meant)
+        return TeamOutput(sent, debug, name, tactics, roles, step, meant)
