@@ -37,11 +37,14 @@ class RunOptions:
     plant: str | None = None  #: replaces every scenario's plant profile (``data/plants.toml``)
     plants: int | None = None  #: replaces every scenario's number of plants (0: one per trial)
     engine: str | None = None  #: replaces every scenario's engine ("mujoco", "rsim")
+    calibration: str | None = None  #: replaces every scenario's calibration ("auto" or a file)
 
 
-def on_test_bed(s: Scenario, plant: str | None = None, plants: int | None = None, engine: str | None = None) -> Scenario:
-    """``s`` on another test bed; its name says which (``experiment-3@varied``, ``experiment-3+rsim``),
-    so that its trials are journaled apart from the scenario's own."""
+def on_test_bed(s: Scenario, plant: str | None = None, plants: int | None = None, engine: str | None = None,
+                calibration: str | None = None) -> Scenario:
+    """``s`` on another test bed; its name says which (``experiment-3@varied``, ``experiment-3+rsim``,
+    ``experiment-3~cal`` with a calibration), so that its trials are journaled apart from the
+    scenario's own."""
     changes, name = {}, s.name
     if plant is not None and plant != s.plant:
         changes["plant"], name = plant, f"{name}@{plant}"
@@ -51,6 +54,9 @@ def on_test_bed(s: Scenario, plant: str | None = None, plants: int | None = None
             name = f"{name}x{plants}"
     if engine is not None and engine != s.engine:
         changes["engine"], name = engine, f"{name}+{engine}"
+    if calibration is not None and calibration != s.calibration:
+        tag = "cal" if calibration == "auto" else "cal-" + Path(calibration).stem
+        changes["calibration"], name = calibration, f"{name}~{tag}"
     return s.with_(name=name, **changes) if changes else s
 
 
@@ -66,7 +72,7 @@ def run_many(scenarios: list[Scenario], out: str | Path, opts: RunOptions, *, st
     out = Path(out)
     if opts.seed is not None:
         scenarios = [s.with_(seed=opts.seed) for s in scenarios]
-    scenarios = [on_test_bed(s, opts.plant, opts.plants, opts.engine) for s in scenarios]
+    scenarios = [on_test_bed(s, opts.plant, opts.plants, opts.engine, opts.calibration) for s in scenarios]
     names = [s.name for s in scenarios]
     if len(set(names)) != len(names):
         raise ConfigError(f"scenario names must be distinct in one run, got {names}")

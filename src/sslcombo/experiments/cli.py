@@ -42,6 +42,9 @@ def _common(default_trials: int | None, trials_help: str):
                               "trial [default: the scenario's, 10]."),
             click.option("--engine", type=click.Choice(ENGINES), default=None,
                          help="Physics engine [default: the scenario's, mujoco]; rsim needs `make rsim`."),
+            click.option("--calibration", default=None, metavar="FILE|auto",
+                         help="What the AI believes: a calibration file (sslcombo calibrate), or 'auto' to "
+                              "calibrate each plant on its own test bed first (cached) [default: nominal models]."),
         ]
         for o in reversed(opts):
             f = o(f)
@@ -56,13 +59,14 @@ def _plant_names() -> list[str]:
 
 
 def _options(trials, workers, backend, scheduler, seed, fresh, record, progress, plant=None, plants=None,
-             engine=None):
+             engine=None, calibration=None):
     from .batch import RunOptions
 
     if scheduler and backend != "dask":
         raise click.BadParameter("--scheduler needs --backend dask", param_hint="--scheduler")
     return RunOptions(trials=trials, workers=workers, backend=backend, scheduler=scheduler, seed=seed,
-                      fresh=fresh, record=record, progress=progress, plant=plant, plants=plants, engine=engine)
+                      fresh=fresh, record=record, progress=progress, plant=plant, plants=plants, engine=engine,
+                      calibration=calibration)
 
 
 def _guard(f):
@@ -101,7 +105,8 @@ def _console():
 @click.option("--out", type=click.Path(file_okay=False), default="results", show_default=True,
               help="Output directory.")
 @_guard
-def reproduce(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine, out):
+def reproduce(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine, calibration,
+              out):
     """Reproduce the paper's Table 1: the three experiments, side by side with the paper.
 
     Writes OUT/table1.json, OUT/table1.md and OUT/experiment-N-trajectories.png; the trials
@@ -109,7 +114,8 @@ def reproduce(trials, workers, backend, scheduler, seed, fresh, record, progress
     """
     from .table1 import reproduce as run
 
-    opts = _options(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine)
+    opts = _options(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine,
+                    calibration)
     con = _console()
     doc = run(out, opts, console=con)
     con.print(f"wrote {Path(out) / 'table1.json'}, {Path(out) / 'table1.md'} and "
@@ -124,7 +130,7 @@ def reproduce(trials, workers, backend, scheduler, seed, fresh, record, progress
               help="Output directory.")
 @_guard
 def run(scenario_file, trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine,
-        out):
+        calibration, out):
     """Run any scenario file (or a shipped scenario's name) for N trials.
 
     Writes OUT/result.json (the same format as table1.json), OUT/result.md and a trajectory
@@ -135,7 +141,8 @@ def run(scenario_file, trials, workers, backend, scheduler, seed, fresh, record,
     from .scenario import load_scenario
 
     s = load_scenario(scenario_file)
-    opts = _options(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine)
+    opts = _options(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine,
+                    calibration)
     sets, w, b = run_many([s], out, opts)
     doc = write_results(sets, out, "result", workers=w, backend=b, title=f"Success rate: {s.name}")
     con = _console()
@@ -155,10 +162,11 @@ def _study_command(name: str, default_trials: int, doc: str):
     @click.option("--out", type=click.Path(file_okay=False), default="results", show_default=True,
                   help="Output directory (files go to OUT/study/).")
     @_guard
-    def cmd(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine, out):
+    def cmd(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine, calibration, out):
         from .studies import STUDIES, run_studies
 
-        opts = _options(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine)
+        opts = _options(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine,
+                    calibration)
         names = list(STUDIES) if name == "all" else [name]
         docs = run_studies(names, out, opts)
         click.echo(f"wrote {', '.join(names)} to {Path(out) / 'study'}/")
@@ -188,7 +196,7 @@ _study_command("all", 100, "Every study.")
               help="Output directory (files go to OUT/study/).")
 @_guard
 def engines_cmd(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine,
-                rsim_trials, beds, out):
+                calibration, rsim_trials, beds, out):
     """Experiments 1-3 on MuJoCo with each plant profile and on rSim: the AI on test beds it does not know."""
     from .backends import make_backend
     from .engines_study import TEST_BEDS, engines
@@ -203,7 +211,7 @@ def engines_cmd(trials, workers, backend, scheduler, seed, fresh, record, progre
         if bad:
             raise click.BadParameter(f"unknown test beds {bad}; expected some of {list(known)}", param_hint="--beds")
         chosen = tuple(known[b] for b in names)
-    opts = _options(trials, workers, backend, scheduler, seed, fresh, record, progress, None, plants, None)
+    opts = _options(trials, workers, backend, scheduler, seed, fresh, record, progress, None, plants, None, calibration)
     be = make_backend(opts.backend, opts.workers, opts.scheduler)
     try:
         doc = engines(out, opts, backend=be, rsim_trials=rsim_trials, beds=chosen)

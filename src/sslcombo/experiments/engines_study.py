@@ -78,10 +78,11 @@ def engines(out: str | Path, opts: RunOptions, *, backend=None, rsim_trials: int
     for n in EXPERIMENTS:
         base = load_scenario(n)
         for label, plant, engine in beds:
-            cells[(n, label)] = on_test_bed(base, plant=plant, plants=opts.plants, engine=engine)
+            cells[(n, label)] = on_test_bed(base, plant=plant, plants=opts.plants, engine=engine,
+                                            calibration=opts.calibration)
     sets = {}
     workers, bname = 1, "local"
-    opts = replace(opts, plant=None, plants=None, engine=None)  # each cell names its own test bed
+    opts = replace(opts, plant=None, plants=None, engine=None, calibration=None)  # each cell names its own test bed
     for engine in sorted({c.engine for c in cells.values()}):
         group = [s for s in cells.values() if s.engine == engine]
         o = opts if engine == "mujoco" or rsim_trials is None else replace(opts, trials=rsim_trials)
