@@ -21,7 +21,7 @@ seed (``plant_seed``). Same scenario, seed and plant seed, same episode, bit for
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -97,6 +97,11 @@ class EpisodeSetup:
     plant: Plant  #: what the simulator is: hidden from both AIs, recorded in the result
 
 
+#: a calibrated share of kept spin below this is the fit's noise (0.01-0.02 on plants whose kick
+#: resets the spin, 0.6-0.7 on those that keep it: docs/calibration.md)
+SPIN_FLOOR = 0.15
+
+
 def scenario_calibration(s: Scenario, plant_seed: int):
     """The calibration our AI uses in scenario ``s`` on plant ``plant_seed`` (None: nominal models)."""
     if not s.calibration:
@@ -136,6 +141,8 @@ def build(s: Scenario, seed: int, plant_seed: int | None = None) -> EpisodeSetup
     cal = scenario_calibration(s, int(seed) if plant_seed is None else plant_seed)
     if cal is not None:
         ball, redirect = cal.ball.model, (cal.redirect.model if s.redirect_aim == "settled" else cal.redirect.immediate)
+        if redirect.spin_kept < SPIN_FLOOR:  # within the fit's noise on plants that reset the spin
+            redirect = replace(redirect, spin_kept=0.0)
         response = {i: cal.response_of("blue", i).response(ours, CONTROL_DT) for i in our_ids}
         actuation = Actuation({i: RobotActuation(cal.kicker_of("blue", i).gain, cal.kicker_of("blue", i).offset,
                                                  cal.response_of("blue", i).gain) for i in our_ids},

@@ -63,13 +63,46 @@ class BallPath:
         return tuple((float(x), float(y)) for x, y in pts)
 
 
-def ball_path(ball: BallState, model: TwoPhaseBall, now: float, min_speed: float = 1e-3) -> BallPath | None:
+def ball_path(ball: BallState, model: TwoPhaseBall, now: float, min_speed: float = 1e-3,
+              spin: tuple[np.ndarray, float] | None = None) -> BallPath | None:
     """The path of the filtered ``ball`` (state at time ``now`` [s]), or None if it is at rest.
 
     The rolling phase follows ``world.prediction.switch_speed_of`` (unknown phase: rolling).
+    ``spin``: (spin-equivalent velocity [m/s] the ball kept through its last kick, that kick's time
+    [s]). A ball that kept its spin slides with its contact point slipping in a fixed direction
+    and bends until it rolls (``spin_aim``); the path is then its *settled* line, from where it
+    will start rolling, which is what a receiver further on must meet.
     """
     speed = math.hypot(float(ball.vel[0]), float(ball.vel[1]))
     if not math.isfinite(speed) or speed < min_speed:
         return None
+    if spin is not None:
+        settled = _settled(ball, model, now, spin[0], spin[1])
+        if settled is not None:
+            return settled
     return BallPath(np.asarray(ball.pos, dtype=float).copy(), np.asarray(ball.vel, dtype=float) / speed, speed,
                     switch_speed_of(ball), float(now), model)
+
+
+def _settled(ball: BallState, model: TwoPhaseBall, now: float, spin0, t_kick: float) -> BallPath | None:
+    """The settled line of a ball that slides against the spin ``spin0`` [m/s] it kept at ``t_kick``.
+
+    The slip ``u = v - s`` keeps its direction while it shrinks at ``a_s / (1 - k)`` and the spin
+    grows at ``a_s k / (1 - k)`` along it, so ``v - spin0`` points along the slip and
+    ``|u| = |v - spin0| - a_s k / (1 - k) tau`` (``tau`` since the kick). None once it rolls."""
+    a_s, k = model.acc_slide, model.k_switch
+    v = np.asarray(ball.vel, dtype=float)
+    rel = v - np.asarray(spin0, dtype=float)
+    n = math.hypot(rel[0], rel[1])
+    tau = max(float(now) - float(t_kick), 0.0)
+    slip = n - a_s * k / (1.0 - k) * tau
+    if n < 1e-9 or slip <= 0.02:
+        return None
+    uh = rel / n
+    t_left = slip * (1.0 - k) / a_s
+    origin = np.asarray(ball.pos, dtype=float) + v * t_left - 0.5 * a_s * t_left * t_left * uh
+    v_star = v - a_s * t_left * uh
+    sp = math.hypot(v_star[0], v_star[1])
+    if sp < 1e-3:
+        return None
+    return BallPath(origin, v_star / sp, sp, sp, float(now) + t_left, model)

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import enum
 import math
+from collections import deque
 from dataclasses import dataclass
 
 import numpy as np
@@ -44,6 +45,9 @@ from .motion_step import drive_to
 
 #: [s] beyond this every trajectory of a robot on the field has ended (B is at rest on its spot)
 CONTACT_HORIZON = 30.0
+SPIN_HISTORY = 40  #: ball velocities kept (frames) to know how the ball rolled before a kick
+SPIN_BEFORE = 0.02  #: [s] the velocity before a kick is taken at least this long before it
+SPIN_MIN_SPEED = 0.3  #: [m/s] a ball slower than this before the kick kept no spin worth modelling
 
 
 class RedirectState(enum.Enum):
@@ -105,6 +109,9 @@ class Redirect:
         self._heading: float | None = None  # last commanded heading [rad]
         self._closest = math.inf  # [m] closest ball-robot distance since the pass
         self._spot_contact = np.zeros(2)  # [m] ball centre at contact with B on its spot (perpendicular's M)
+        self._history: deque = deque(maxlen=SPIN_HISTORY)  # (t [s], filtered ball velocity [m/s])
+        self._kick_seen: float | None = None  # [s] the last kick whose kept spin was worked out
+        self._spin: tuple[np.ndarray, float] | None = None  # (kept spin-equivalent velocity [m/s], kick time [s])
 
     @property
     def receive_point(self) -> np.ndarray | None:
@@ -118,6 +125,24 @@ class Redirect:
         return self.spot + self.ctx.contact_offset * heading_vector(heading)
 
     # -- helpers -------------------------------------------------------------------------
+    def _kept_spin(self, world: WorldState) -> tuple[np.ndarray, float] | None:
+        """(spin-equivalent velocity [m/s] the ball kept through its last kick, the kick's time [s]),
+        when the redirect model says kicks keep the spin (``spin_kept`` > 0); else None. The
+        spin is the share ``spin_kept`` of the velocity the ball rolled in with before the kick."""
+        sigma = self.ctx.redirect.spin_kept
+        if sigma <= 0.0:
+            return None
+        ball = world.ball
+        tk = ball.kicked_at
+        if tk is not None and tk != self._kick_seen:
+            self._kick_seen = tk
+            before = [v for t, v in self._history if t < tk - SPIN_BEFORE]
+            rolled = before[-1] if before else None
+            self._spin = (sigma * rolled, float(tk)) if rolled is not None and math.hypot(*rolled) > SPIN_MIN_SPEED \
+                else None
+        self._history.append((float(world.time), np.asarray(ball.vel, dtype=float).copy()))
+        return self._spin
+
     def _kick_for(self, v_ball, v_contact, point, target) -> RedirectAim:
         ctx, p = self.ctx, self.params
         d = target - point
@@ -247,7 +272,7 @@ class Redirect:
             return SkillOutput(command(ctx, robot_id), shapes, True, self.state.value,
                                {"meeting": self.meeting, "aim": self.aim})
 
-        path = ball_path(world.ball, ctx.ball, world.time)
+        path = ball_path(world.ball, ctx.ball, world.time, spin=self._kept_spin(world))
         if self.state in (RedirectState.POSITION, RedirectState.WAIT):
             pre = self._pre_aim(self.spot, target, passer)
             n_pre = heading_vector(pre.heading)
