@@ -88,3 +88,25 @@ def test_aim_with_spin_puts_the_predicted_path_through_the_target():
         p = spun_path_point(ball, model.outgoing(aim.kick_speed, n, v_in), v_in, math.hypot(*target))
         miss = abs(math.atan2(p[0] * target[1] - p[1] * target[0], p @ target))
         assert (miss < 1e-3) is expect_hit, math.degrees(miss)
+
+
+def test_a_receiver_sees_the_settled_line_of_a_ball_that_kept_its_spin():
+    from sslcombo.stp.skills.ball_path import ball_path
+    from sslcombo.world.state import BallState
+
+    ball = load_ball()
+    v0, spin = np.array([0.0, 3.0]), np.array([2.0, 0.0])
+    state = BallState(np.zeros(2), v0, True, 1.0)
+    plain = ball_path(state, ball, 1.0)
+    bent = ball_path(state, ball, 1.0, spin=(spin, 1.0))
+    k = ball.k_switch
+    settled = k * v0 + (1 - k) * spin
+    assert plain.direction == pytest.approx([0.0, 1.0])
+    assert bent.direction == pytest.approx(settled / np.linalg.norm(settled))
+    assert bent.speed == pytest.approx(np.linalg.norm(settled))
+    # the line starts where the slide ends, on the spun path, and later on the clock
+    assert bent.origin == pytest.approx(spun_path_point(ball, v0, spin, float(np.linalg.norm(bent.origin))), abs=1e-6)
+    assert bent.t0 > 1.0
+    # once the slip is used up the ball rolls and its plain path is the path
+    late = ball_path(BallState(np.zeros(2), settled, True, 3.0), ball, 3.0, spin=(spin, 1.0))
+    assert late.direction == pytest.approx(settled / np.linalg.norm(settled)) and late.t0 == 3.0
