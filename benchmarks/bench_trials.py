@@ -19,8 +19,8 @@ import time
 
 from sslcombo.experiments.backends import default_workers
 from sslcombo.experiments.montecarlo import run_trials
-from sslcombo.experiments.scenario import load_scenario
 from sslcombo.experiments.trials import trial_seed
+from sslcombo.scenario import load_scenario
 
 
 def _cpu() -> float:

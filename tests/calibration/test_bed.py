@@ -8,9 +8,9 @@ from truth import TruthTouched, TruthlessEngine, engine_on
 from sslcombo.calibration.bed import BedObservation, EngineBed, Feedback
 from sslcombo.calibration.embedded import embedded_bed
 from sslcombo.errors import ConfigError
-from sslcombo.experiments.scenario import load_scenario
 from sslcombo.frames import KickMode, RobotCommand
 from sslcombo.runner.episode import build
+from sslcombo.scenario import load_scenario
 
 
 def walk(root):

@@ -7,7 +7,7 @@ import pytest
 from sslcombo.errors import ConfigError
 from sslcombo.experiments.arrangement import check_lines_clear, geometry, place_a, with_defence
 from sslcombo.experiments.figures import plot_arrangement
-from sslcombo.experiments.scenario import load_scenario, parse, shipped_names
+from sslcombo.scenario import load_scenario, parse, shipped_names
 
 
 def test_shipped_experiments_match_the_paper_text():

@@ -7,8 +7,8 @@ import pytest
 
 from sslcombo.errors import ConfigError
 from sslcombo.experiments.journal import Journal, fingerprint
-from sslcombo.experiments.scenario import load_scenario
 from sslcombo.experiments.trials import classify, trial_seed
+from sslcombo.scenario import load_scenario
 
 
 def test_trial_seed_matches_seedsequence_spawn_and_ignores_count():

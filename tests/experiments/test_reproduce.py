@@ -18,9 +18,9 @@ from sslcombo.cli import main
 from sslcombo.experiments.backends import DaskBackend
 from sslcombo.experiments.batch import RunOptions, run_dir
 from sslcombo.experiments.montecarlo import JOURNAL_NAME, run_trials
-from sslcombo.experiments.scenario import load_scenario
 from sslcombo.experiments.table1 import EXPERIMENTS, reproduce
 from sslcombo.experiments.trials import FAILURE_CLASSES
+from sslcombo.scenario import load_scenario
 
 TRIALS = 4
 

@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 
 from sslcombo.errors import ConfigError
-from sslcombo.experiments.scenario import OPPONENT_KINDS
 from sslcombo.geometry.field import load_field
 from sslcombo.opponents.team import KINDS, OpponentTeam
 from sslcombo.profiles import load_robot_profile, load_vision_profile
+from sslcombo.scenario import OPPONENT_KINDS
 from sslcombo.sim.config import RobotSpec, SimConfig
 from sslcombo.sim.simulator import Simulator
 from sslcombo.world.ball_model import load_ball

@@ -7,9 +7,9 @@ from sslcombo.calibration import save_calibration
 from sslcombo.calibration.model import (BallFit, Calibration, KickerFit, Measured, ModelScore, RedirectFit,
                                         ResponseFit, VisionFit)
 from sslcombo.errors import ConfigError
-from sslcombo.experiments.scenario import load_scenario
 from sslcombo.kick_model import RedirectModel
 from sslcombo.runner.episode import build, run_episode
+from sslcombo.scenario import load_scenario
 from sslcombo.world.ball_model import TwoPhaseBall
 
 KICK_GAIN = {0: 0.83, 1: 0.91, 2: 1.07}

@@ -13,9 +13,9 @@ import dataclasses
 import numpy as np
 import pytest
 
-from sslcombo.experiments.scenario import load_scenario
 from sslcombo.kick_model import RedirectModel
 from sslcombo.runner.episode import build, run_episode
+from sslcombo.scenario import load_scenario
 from sslcombo.sim.plant import plant_seed
 from sslcombo.world.ball_model import load_ball
 

@@ -12,13 +12,13 @@ from click.testing import CliRunner
 
 from sslcombo import recording
 from sslcombo.errors import ConfigError
-from sslcombo.experiments.scenario import load_scenario, parse
 from sslcombo.profiles import load_robot_profile
 from sslcombo.runner.cli import episode as episode_cmd
 from sslcombo.runner.episode import run_episode
 from sslcombo.runner.outcome import FAILURES, OUTCOMES, Referee
-from sslcombo.runner.replay import compare, replay, scenario_of, scenario_table
+from sslcombo.runner.replay import compare, replay, scenario_of
 from sslcombo.runner.setup import start_poses
+from sslcombo.scenario import load_scenario, parse, scenario_table
 from sslcombo.world.ball_model import load_ball
 
 

@@ -20,12 +20,12 @@ except ImportError:
     pytest.skip("rc-robosim is not installed (make rsim)", allow_module_level=True)
 
 from sslcombo.errors import ConfigError, InputError
-from sslcombo.experiments.scenario import load_scenario
 from sslcombo.frames import KickMode, RobotCommand
 from sslcombo.geometry.field import load_field
 from sslcombo.profiles import load_robot_profile, load_vision_profile
 from sslcombo.runner.outcome import OUTCOMES, Referee
 from sslcombo.runner.setup import ROLE_IDS
+from sslcombo.scenario import load_scenario
 from sslcombo.sim import RobotSpec, SimConfig
 from sslcombo.sim.rsim_backend import RsimEngine
 from sslcombo.sim.rsim_field import BALL_RADIUS, KICKER_OFFSET, map_field

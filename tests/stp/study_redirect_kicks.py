@@ -26,11 +26,11 @@ import sys
 
 import numpy as np
 
-from sslcombo.experiments.scenario import load_scenario
 from sslcombo.kick_model import RedirectModel
 from sslcombo.profiles import load_vision_profile
 from sslcombo.runner.episode import run_episode
 from sslcombo.runner.setup import ROLE_IDS
+from sslcombo.scenario import load_scenario
 from sslcombo.stp.skills import redirect as redirect_module
 
 from test_skill_redirect import aimed_outgoing

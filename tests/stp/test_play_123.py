@@ -7,8 +7,8 @@ at 1.0 m/s, realistic vision, jittered starts).
 
 from __future__ import annotations
 
-from sslcombo.experiments.scenario import load_scenario, parse
 from sslcombo.runner.episode import run_episode
+from sslcombo.scenario import load_scenario, parse
 
 
 def _sequence(frames, key: str) -> list[str]:

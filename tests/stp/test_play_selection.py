@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import pytest
 
-from sslcombo.experiments.scenario import parse
 from sslcombo.runner.episode import run_episode
+from sslcombo.scenario import parse
 
 GOALIE = [("stationary-goalie", 2.33, 0.0)]
 

@@ -27,7 +27,7 @@ def recording_file(sim_doc, tmp_path_factory) -> Path:
 @pytest.fixture(scope="session")
 def episode_doc() -> dict:
     """A recording made by the real episode runner: the paper's experiment 1, shortened, seed 1."""
-    from sslcombo.experiments.scenario import load_scenario
+    from sslcombo.scenario import load_scenario
     from sslcombo.runner.episode import run_episode
 
     res = run_episode(load_scenario("experiment-1").with_(timeout=2.5), 1, record=True)

@@ -232,7 +232,7 @@ def test_results_browser_lists_and_replays_trials(browser, tmp_path):
     """A folder written by the real Monte Carlo runner: the page lists its trials and replays them."""
 
     from sslcombo.experiments.montecarlo import run_trials
-    from sslcombo.experiments.scenario import load_scenario
+    from sslcombo.scenario import load_scenario
     from sslcombo.viewer.results import ResultsFolder
 
     sc = load_scenario("experiment-1").with_(timeout=1.0, name="viewer-browse")

@@ -11,7 +11,7 @@ import pytest
 from websockets.asyncio.client import connect
 
 from sslcombo import recording
-from sslcombo.experiments.scenario import load_scenario
+from sslcombo.scenario import load_scenario
 from sslcombo.viewer.results import ResultsFolder, scenario_from_dict
 from sslcombo.viewer.server import ViewerServer
 

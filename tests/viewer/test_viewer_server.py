@@ -312,7 +312,7 @@ def test_dominant_region_overlay_on_request(recording_file, sim_doc):
 
 def test_live_embedded_simulator_run(episode_doc):
     """--live-scenario: the real episode runner in a worker thread; its frames stream as they come."""
-    from sslcombo.experiments.scenario import load_scenario
+    from sslcombo.scenario import load_scenario
     from sslcombo.viewer.sources import EpisodeSource
 
     async def go():

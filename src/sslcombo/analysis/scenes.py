@@ -11,7 +11,7 @@ accelerations, whose exact boundary is the Apollonius circle the paper's Eq. (3)
 They use the paper's field (``f180-2006``) and robots (``cmrd2006``, ours limited to 1.0 m/s as
 in sec. 5.1; ``eq3``'s teammate is a ``modern`` robot).
 
-Any scenario TOML file (``sslcombo.experiments.scenario``) also makes a scene: its attackers A, B,
+Any scenario TOML file (``sslcombo.scenario``) also makes a scene: its attackers A, B,
 C are ours (at rest), its opponents theirs, the ball at A, and the passes A -> B, B -> C, A -> C
 at the scenario's pass speed.
 """
@@ -114,7 +114,7 @@ def builtin_scene(name: str) -> Scene:
 
 
 def scenario_scene(scenario) -> Scene:
-    """A scene from a ``sslcombo.experiments.scenario.Scenario``: A, B, C ours, the opponents theirs."""
+    """A scene from a ``sslcombo.scenario.Scenario``: A, B, C ours, the opponents theirs."""
     prof = load_robot_profile(scenario.profile)
     oprof = load_robot_profile(scenario.opponent_profile)
     labels = tuple(r for r in ("A", "B", "C") if r in scenario.attackers)
@@ -133,6 +133,6 @@ def load_scene(name: str) -> Scene:
     """A built-in scene by name, else a scenario file path or shipped scenario name."""
     if name in BUILTIN:
         return builtin_scene(name)
-    from ..experiments.scenario import load_scenario
+    from ..scenario import load_scenario
 
     return scenario_scene(load_scenario(name))

@@ -16,8 +16,8 @@ import numpy as np
 
 from ..errors import ConfigError
 from ..profiles import load_robot_profile
+from ..scenario import OpponentSpec, Placement, Scenario
 from ..world.ball_model import load_ball
-from .scenario import OpponentSpec, Placement, Scenario
 
 #: [m] extra clearance between a robot and a pass line that it must not block
 LINE_CLEARANCE = 0.03

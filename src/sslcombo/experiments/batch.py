@@ -13,11 +13,11 @@ from pathlib import Path
 
 from .. import recording
 from ..errors import ConfigError
+from ..scenario import Scenario
 from .backends import make_backend
 from .figures import plot_trajectories
 from .montecarlo import TrialSet, run_trials
 from .results import document, entry, markdown, write_atomic, write_json
-from .scenario import Scenario
 
 RUNS_DIR = "runs"
 

@@ -13,8 +13,8 @@ from pathlib import Path
 import click
 
 from ..errors import SslComboError
+from ..scenario import ENGINES
 from .backends import BACKENDS
-from .scenario import ENGINES
 
 
 def _common(default_trials: int | None, trials_help: str):
@@ -136,9 +136,9 @@ def run(scenario_file, trials, workers, backend, scheduler, seed, fresh, record,
     Writes OUT/result.json (the same format as table1.json), OUT/result.md and a trajectory
     plot; the trials are journaled under OUT/runs/ (an interrupted run resumes).
     """
+    from ..scenario import load_scenario
     from .batch import run_many, write_results
     from .results import print_table
-    from .scenario import load_scenario
 
     s = load_scenario(scenario_file)
     opts = _options(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine,

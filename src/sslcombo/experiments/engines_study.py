@@ -17,9 +17,9 @@ from collections import defaultdict
 from dataclasses import replace
 from pathlib import Path
 
+from ..scenario import load_scenario
 from .batch import RunOptions, on_test_bed, run_many
 from .results import document, entry, write_atomic, write_json
-from .scenario import load_scenario
 from .table1 import EXPERIMENTS
 
 STUDY_DIR = "study"

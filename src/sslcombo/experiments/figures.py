@@ -15,8 +15,8 @@ from matplotlib.patches import Arc, Circle, FancyArrowPatch, Polygon, Rectangle
 
 from ..geometry.field import Field
 from ..profiles import load_robot_profile
+from ..scenario import Scenario
 from .arrangement import geometry
-from .scenario import Scenario
 
 GREEN = "#2e7d32"
 BLUE = "#1565c0"

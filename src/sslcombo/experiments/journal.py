@@ -17,7 +17,7 @@ from pathlib import Path
 
 from .. import __version__
 from ..errors import ConfigError
-from .scenario import Scenario
+from ..scenario import Scenario
 
 FORMAT = "sslcombo-trials"
 VERSION = 1

@@ -13,9 +13,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..errors import ConfigError
+from ..scenario import Scenario
 from .backends import Backend, make_backend
 from .journal import Journal
-from .scenario import Scenario
 from .stats import rate
 from .trials import EXTRA_CLASSES, FAILURE_CLASSES, TrialTask, run_trial, trial_plant, trial_seed
 

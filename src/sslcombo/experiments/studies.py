@@ -20,12 +20,12 @@ from pathlib import Path
 
 from .. import __version__
 from ..errors import ConfigError
+from ..scenario import B_CONTROLS, Scenario, load_scenario
 from .arrangement import geometry, place_a, with_defence
 from .backends import make_backend
 from .batch import RunOptions, run_many
 from .figures import plot_grouped_rates, plot_sweep
 from .results import document, entry, paper_figures, write_atomic, write_json
-from .scenario import B_CONTROLS, Scenario, load_scenario
 from .table1 import EXPERIMENTS
 
 STUDY_DIR = "study"

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from ..scenario import load_scenario
 from .batch import RunOptions, run_many, write_results
-from .scenario import load_scenario
 
 EXPERIMENTS = ("experiment-1", "experiment-2", "experiment-3")
 #: default trials per experiment: a 95 % CI of about +-5 points at a 50 % rate (385 trials)

@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ConfigError
-from .scenario import Scenario
+from ..scenario import Scenario
 
 #: failure classes of a trial that did not score from C's shot, in the order tables show them
 FAILURE_CLASSES = ("missed_redirect", "intercepted", "saved", "wide", "timeout")

@@ -148,7 +148,7 @@ def ai(team, target, protocol, vision, referee, no_referee, interfaces, sim_host
     try:
         scen = None
         if scenario:
-            from ..experiments.scenario import load_scenario
+            from ..scenario import load_scenario
 
             scen = load_scenario(scenario)
             field_name = field_name or scen.field_name

@@ -33,7 +33,7 @@ class NetRunError(SslComboError, RuntimeError):
 
 
 def _scenario(scenario):
-    from ..experiments.scenario import Scenario, load_scenario
+    from ..scenario import Scenario, load_scenario
 
     return scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
 

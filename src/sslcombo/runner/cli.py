@@ -38,7 +38,7 @@ def episode(scenario: str | None, seed: int | None, out: str | None, replay_path
             if not check.identical:
                 raise SystemExit(1)
             return
-        from ..experiments.scenario import load_scenario
+        from ..scenario import load_scenario
         from .episode import run_episode
 
         if scenario is None:

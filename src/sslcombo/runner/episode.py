@@ -27,10 +27,10 @@ import numpy as np
 
 from .. import recording
 from ..errors import ConfigError
-from ..experiments.scenario import Scenario
 from ..kick_model import RedirectModel
 from ..opponents.team import OpponentTeam
 from ..profiles import load_robot_profile, load_vision_profile
+from ..scenario import Scenario, scenario_table, scenario_thetas
 from ..sim.config import RobotSpec, SimConfig
 from ..sim.engines import CONTROL_DT, PHYSICS_DT, make_engine
 from ..sim.plant import Plant, draw_plant, load_plant_profile
@@ -40,7 +40,6 @@ from ..world.ball_model import load_ball
 from ..world.model import WorldModel
 from ..world.response import RobotResponse
 from .outcome import Referee
-from .replay import scenario_table, scenario_thetas
 from .setup import ROLE_IDS, start_poses
 
 

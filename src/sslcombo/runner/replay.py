@@ -1,45 +1,20 @@
 """Replaying a recorded episode: re-run its scenario and seed, and compare the two recordings.
 
-A recording's ``meta`` holds the scenario as a table that ``sslcombo.experiments.scenario.parse``
-reads back (``meta["scenario_table"]``) and the seed, so a recording replays even when its
-scenario file is gone. The simulator and the AI are deterministic for a given seed, so the
+A recording's ``meta`` holds the scenario as a table that ``sslcombo.scenario.parse`` reads back
+(``meta["scenario_table"]``, the exact headings in ``meta["scenario_thetas"]``) and the seed, so a
+recording replays even when its scenario file is gone. The simulator and the AI are deterministic for a given seed, so the
 replay must give the same recording, frame by frame (compared as JSON, as it is stored).
 """
 
 from __future__ import annotations
 
 import json
-import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 
 from .. import recording as rec
-from ..experiments.scenario import OpponentSpec, Scenario, parse
-
-
-def scenario_table(s: Scenario) -> dict:
-    """``s`` as a TOML-like table that ``parse`` turns back into an equal Scenario."""
-
-    def place(p) -> dict:
-        d = {"x": p.x, "y": p.y}
-        if p.theta is not None:
-            d["theta_deg"] = math.degrees(p.theta)
-        return d
-
-    t = {
-        "name": s.name, "description": s.description, "field": s.field_name, "profile": s.profile,
-        "opponent_profile": s.opponent_profile, "vision": s.vision, "b_control": s.b_control,
-        "play": s.play, "positioning": s.positioning,
-        "robots": {k: place(p) for k, p in s.attackers.items()},
-        "opponents": [{"kind": o.kind, **place(o.start)} for o in s.opponents],
-        "speeds": {"pass": s.speeds.pass_, "redirect": s.speeds.redirect, "shot": s.speeds.shot},
-        "trials": s.trials, "seed": s.seed, "jitter": s.jitter, "timeout": s.timeout,
-        "extra": dict(s.extra), "plant": s.plant, "plants": s.plants, "engine": s.engine,
-        "calibration": s.calibration, "redirect_aim": s.redirect_aim,
-    }
-    if s.speed_limit is not None:
-        t["speed_limit"] = s.speed_limit
-    return t
+from ..scenario import Scenario, parse, with_thetas
+from .episode import run_episode
 
 
 def scenario_of(doc: dict) -> Scenario:
@@ -51,16 +26,8 @@ def scenario_of(doc: dict) -> Scenario:
     s = parse(table, source=str(meta.get("scenario_source") or "<recording>"))
     exact = meta.get("scenario_thetas")
     if isinstance(exact, dict):  # headings in radians exactly as run (theta_deg may round by an ulp)
-        att = {k: replace(p, theta=exact["attackers"].get(k)) for k, p in s.attackers.items()}
-        opp = tuple(OpponentSpec(o.kind, replace(o.start, theta=th)) for o, th in zip(s.opponents, exact["opponents"]))
-        s = replace(s, attackers=att, opponents=opp)
+        s = with_thetas(s, exact)
     return s
-
-
-def scenario_thetas(s: Scenario) -> dict:
-    """The start headings [rad] of ``s`` exactly (None: face the ball), for ``scenario_of``."""
-    return {"attackers": {k: p.theta for k, p in s.attackers.items()},
-            "opponents": [o.start.theta for o in s.opponents]}
 
 
 @dataclass(frozen=True, slots=True)
@@ -98,8 +65,6 @@ def compare(a: dict, b: dict) -> ReplayCheck:
 
 def replay(doc_or_path: dict | str | Path):
     """Re-run a recording's scenario and seed; returns ``(EpisodeResult, ReplayCheck)``."""
-    from .episode import run_episode  # the runner imports the simulator: only when replaying
-
     doc = rec.load(doc_or_path) if isinstance(doc_or_path, (str, Path)) else rec.validate(doc_or_path)
     doc = json.loads(_canon(doc))  # compare what would be stored
     meta = doc["meta"]

@@ -14,9 +14,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ConfigError
-from ..experiments.scenario import Scenario
 from ..geometry.field import Field
 from ..profiles import RobotProfile
+from ..scenario import Scenario
 from ..world.ball_model import TwoPhaseBall
 
 ROLE_IDS = {"A": 0, "B": 1, "C": 2}  #: our robot id of each scenario role

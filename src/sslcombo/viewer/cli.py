@@ -34,7 +34,7 @@ def make_server(path: str | None, *, live_scenario: str | None = None, seed: int
             return ViewerServer(results=ResultsFolder(p), **kw)
         return ViewerServer(source=RecordingSource(p), **kw)
     if live_scenario is not None:
-        from ..experiments.scenario import load_scenario
+        from ..scenario import load_scenario
 
         return ViewerServer(source=EpisodeSource(load_scenario(live_scenario), seed), **kw)
     from ..geometry.field import load_field

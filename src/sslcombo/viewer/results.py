@@ -20,8 +20,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import ConfigError, SslComboError
-from ..experiments.scenario import OpponentSpec, Placement, Scenario, Speeds, validate
 from ..recording import RecordingError
+from ..scenario import OpponentSpec, Placement, Scenario, Speeds, validate
 from .sources import RecordingSource, recording_timeline
 from .timeline import Timeline
 

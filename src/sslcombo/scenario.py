@@ -1,5 +1,10 @@
 """Scenarios as data: a TOML file a user can write, parsed into a frozen, validated ``Scenario``.
 
+The one place that knows the scenario format: ``parse`` and ``validate`` read it, ``load_scenario``
+finds a file or a shipped scenario, ``scenario_table`` and ``scenario_thetas`` write a scenario
+back as a table that ``parse`` (with ``with_thetas``) turns into an equal one (recordings keep it).
+Both the episode runner and the experiments build on this module; it imports neither.
+
 A scenario says where A, B, C and the opponents stand, which field, robot profile, vision
 profile and control mode of B to use, which play to run, the kick speeds, and how many trials
 with which seed. See docs/scenarios.md for the format; the paper's three experiments ship in
@@ -14,10 +19,10 @@ from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
 
-from ..data import load_table
-from ..errors import ConfigError
-from ..geometry.field import Field, load_field
-from ..profiles import load_robot_profile, load_vision_profile
+from .data import load_table
+from .errors import ConfigError
+from .geometry.field import Field, load_field
+from .profiles import load_robot_profile, load_vision_profile
 
 B_CONTROLS = ("perpendicular", "along-pass-line")
 PLAYS = ("auto", "shoot", "direct-pass", "123")
@@ -288,3 +293,46 @@ def shipped_names() -> list[str]:
     """Names of the scenarios shipped in the package."""
     root = resources.files("sslcombo.scenarios")
     return sorted(f.name[:-5] for f in root.iterdir() if f.name.endswith(".toml"))
+
+
+def scenario_table(s: Scenario) -> dict:
+    """``s`` as a TOML-like table that ``parse`` turns back into an equal Scenario (headings in
+    degrees, which may round by an ulp: ``scenario_thetas`` keeps them exactly)."""
+
+    def place(p: Placement) -> dict:
+        d = {"x": p.x, "y": p.y}
+        if p.theta is not None:
+            d["theta_deg"] = math.degrees(p.theta)
+        return d
+
+    t = {
+        "name": s.name, "description": s.description, "field": s.field_name, "profile": s.profile,
+        "opponent_profile": s.opponent_profile, "vision": s.vision, "b_control": s.b_control,
+        "play": s.play, "positioning": s.positioning,
+        "robots": {k: place(p) for k, p in s.attackers.items()},
+        "opponents": [{"kind": o.kind, **place(o.start)} for o in s.opponents],
+        "speeds": {"pass": s.speeds.pass_, "redirect": s.speeds.redirect, "shot": s.speeds.shot},
+        "trials": s.trials, "seed": s.seed, "jitter": s.jitter, "timeout": s.timeout,
+        "extra": dict(s.extra), "plant": s.plant, "plants": s.plants, "engine": s.engine,
+        "calibration": s.calibration, "redirect_aim": s.redirect_aim,
+    }
+    if s.speed_limit is not None:
+        t["speed_limit"] = s.speed_limit
+    return t
+
+
+def scenario_thetas(s: Scenario) -> dict:
+    """The start headings [rad] of ``s`` exactly (None: face the ball), for ``with_thetas``."""
+    return {"attackers": {k: p.theta for k, p in s.attackers.items()},
+            "opponents": [o.start.theta for o in s.opponents]}
+
+
+def with_thetas(s: Scenario, thetas: dict) -> Scenario:
+    """``s`` with the start headings of ``scenario_thetas`` (a table read back from JSON)."""
+    att, opp = thetas.get("attackers"), thetas.get("opponents")
+    if not isinstance(att, dict) or not isinstance(opp, list) or len(opp) != len(s.opponents):
+        raise ConfigError(f"scenario headings must be {{'attackers': {{role: rad}}, 'opponents': "
+                          f"[{len(s.opponents)} x rad]}}, got {thetas!r}")
+    attackers = {k: replace(p, theta=att.get(k)) for k, p in s.attackers.items()}
+    opponents = tuple(OpponentSpec(o.kind, replace(o.start, theta=th)) for o, th in zip(s.opponents, opp))
+    return replace(s, attackers=attackers, opponents=opponents)
