@@ -1,7 +1,7 @@
 """Receive a pass: be where the ball comes, facing it, and take the speed out of it.
 
 ``INTERCEPT``: while the ball comes, the robot goes to the earliest point of its path it can
-reach (``world.prediction.earliest_interception`` with the kicker face on the path), facing the
+reach (``motion.interception.earliest_interception`` with the kicker face on the path), facing the
 incoming ball, its kicker armed with a zero-speed kick (``ON_CONTACT``, speed 0: the contact
 keeps only the redirect model's damped normal component -- the ball sensor acting as a
 damper); in the last ``cushion_time`` before contact it gives way along the ball's direction
@@ -23,7 +23,8 @@ import numpy as np
 from ... import debug as dbg
 from ...errors import ConfigError
 from ...frames import KickMode
-from ...world.prediction import earliest_interception, path as predicted_path
+from ...motion.interception import earliest_interception
+from ...world.prediction import path as predicted_path
 from ...world.state import WorldState
 from .base import SkillContext, SkillOutput, as_tuple, command, find_robot, stop
 from .motion_step import drive_to

@@ -5,7 +5,7 @@ our frame), ``depth`` in front of the goal line, within the goal mouth; when the
 towards the goal, go to where its path crosses the goalie's line instead.
 
 ``Intercept``: while the ball moves, go to the earliest point of its path the robot can reach
-in time (``world.prediction.earliest_interception``, the bang-bang arrival model), or rather to
+in time (``motion.interception.earliest_interception``, the bang-bang arrival model), or rather to
 the point beside it from where its body blocks the ball, facing the ball; otherwise mark: hold ``home``, or, with ``mark`` set, stand
 ``mark_distance`` from that robot of the other team, on its line to the ball.
 """
@@ -17,7 +17,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from ...world.prediction import earliest_interception
+from ...motion.interception import earliest_interception
 from ...world.state import RobotState, WorldState
 from ..play import Tactic, TacticOutput, TacticStatus
 from ..skills.base import SkillContext
