@@ -7,7 +7,7 @@ import pytest
 
 from sslcombo.errors import ConfigError
 from sslcombo.experiments.journal import Journal, fingerprint
-from sslcombo.experiments.trials import classify, trial_seed
+from sslcombo.experiments.trials import trial_seed
 from sslcombo.scenario import load_scenario
 
 
@@ -21,15 +21,6 @@ def test_trial_seed_matches_seedsequence_spawn_and_ignores_count():
     assert trial_seed(8, 0) != trial_seed(7, 0)
     with pytest.raises(ConfigError):
         trial_seed(-1, 0)
-
-
-def test_classify():
-    assert classify("goal", None, "123", "C") == "success"
-    assert classify("goal", None, "123", "B") == "missed_redirect"  # B's redirect went straight in
-    assert classify("goal", None, "shoot", "A") == "success"
-    assert classify("intercepted", "saved", "123") == "saved"
-    assert classify("timeout", None, "123") == "unclassified"
-    assert classify("timeout", "strange", "123") == "unclassified"
 
 
 def _rec(i):

@@ -19,7 +19,7 @@ from sslcombo.experiments.backends import DaskBackend
 from sslcombo.experiments.batch import RunOptions, run_dir
 from sslcombo.experiments.montecarlo import JOURNAL_NAME, run_trials
 from sslcombo.experiments.table1 import EXPERIMENTS, reproduce
-from sslcombo.experiments.trials import FAILURE_CLASSES
+from sslcombo.runner.outcome import FAILURE_CLASSES
 from sslcombo.scenario import load_scenario
 
 TRIALS = 4

@@ -11,11 +11,11 @@ import pytest
 from click.testing import CliRunner
 
 from sslcombo import recording
-from sslcombo.errors import ConfigError
+from sslcombo.errors import ConfigError, InputError
 from sslcombo.profiles import load_robot_profile
 from sslcombo.runner.cli import episode as episode_cmd
 from sslcombo.runner.episode import run_episode
-from sslcombo.runner.outcome import FAILURES, OUTCOMES, Referee
+from sslcombo.runner.outcome import FAILURES, OUTCOMES, EpisodeReferee, Verdict, trial_class
 from sslcombo.runner.replay import compare, replay, scenario_of
 from sslcombo.runner.setup import start_poses
 from sslcombo.scenario import load_scenario, parse, scenario_table
@@ -54,13 +54,13 @@ class Ev:
 ROLES = {"A": 0, "B": 1, "C": 2}
 
 
-def referee(play="123") -> Referee:
-    r = Referee(timeout=5.0, kicker_offset=0.08)
+def referee(play="123") -> EpisodeReferee:
+    r = EpisodeReferee(timeout=5.0, kicker_offset=0.08)
     r.set_play(play, ROLES)
     return r
 
 
-def feed(ref: Referee, script) -> None:
+def feed(ref: EpisodeReferee, script) -> None:
     """``script``: (t, ball speed, events) triples."""
     for t, speed, events in script:
         if ref.observe(Truth(t, np.array([0.5, 0.0]), np.array([speed, 0.0])), events):
@@ -96,6 +96,37 @@ def test_the_referee_classifies_every_ending(script, outcome, failure):
     feed(ref, script)
     assert (ref.outcome, ref.failure) == (outcome, failure)
     assert ref.outcome in OUTCOMES and ref.failure in FAILURES
+
+
+@pytest.mark.parametrize("play, kicks, scorer, failure, cls", [
+    ("123", (0, 1, 2), "C", None, "success"),
+    ("123", (0, 1), "B", "missed_redirect", "missed_redirect"),  # B's redirect went straight in
+    ("direct-pass", (0,), "A", "missed_redirect", "missed_redirect"),  # A's pass went straight in
+    ("shoot", (0,), "A", None, "success"),  # A's shot is the shot in the shoot play
+])
+def test_only_the_shooters_goal_is_a_success(play, kicks, scorer, failure, cls):
+    ref = referee(play)
+    script = [(0.1 + 0.5 * i, 2.0, [kick(0.1 + 0.5 * i, rid)]) for i, rid in enumerate(kicks)]
+    t_goal = 0.2 + 0.5 * len(kicks)
+    feed(ref, script + [(t_goal, 3.0, [Ev(t_goal, "goal", "blue", kicks[-1])])])
+    assert ref.verdict == Verdict("goal", failure, t_goal) and ref.metrics["scorer"] == scorer
+    assert ref.verdict.trial_class == cls and ref.verdict.success == (cls == "success")
+
+
+def test_a_verdict_is_consistent_and_the_timeout_ends_once():
+    assert trial_class("intercepted", "saved") == "saved"
+    with pytest.raises(InputError, match="must end in a goal"):
+        Verdict("timeout", None, 1.0)
+    with pytest.raises(InputError, match="strange"):
+        trial_class("timeout", "strange")
+    with pytest.raises(InputError, match="outcome"):
+        Verdict("lost", "timeout", 1.0)
+    ref = referee()
+    feed(ref, [(0.1, 2.0, [kick(0.1, 0)]), (0.4, 1.5, [Ev(0.4, "touch", "yellow", 0)])])
+    assert ref.time_out(3.0) == Verdict("intercepted", "intercepted", 0.4)  # already over: unchanged
+    ref = referee()
+    assert ref.verdict is None and ref.outcome is None
+    assert ref.time_out(3.0) == Verdict("timeout", "timeout", 3.0) and ref.end_time == 3.0
 
 
 def test_an_own_goal_is_not_a_goal_and_a_direct_play_shot_is_cs_kick():

@@ -23,7 +23,7 @@ from sslcombo.errors import ConfigError, InputError
 from sslcombo.frames import KickMode, RobotCommand
 from sslcombo.geometry.field import load_field
 from sslcombo.profiles import load_robot_profile, load_vision_profile
-from sslcombo.runner.outcome import OUTCOMES, Referee
+from sslcombo.runner.outcome import OUTCOMES, EpisodeReferee
 from sslcombo.runner.setup import ROLE_IDS
 from sslcombo.scenario import load_scenario
 from sslcombo.sim import RobotSpec, SimConfig
@@ -251,7 +251,7 @@ def test_pass_redirect_and_shot_are_kick_events_of_the_right_robots():
     c = (far[0] - reach * math.cos(heading), far[1] - reach * math.sin(heading))
     sim = engine(blue=3)
     sim.arrange({("blue", 0): a, ("blue", 1): b, ("blue", 2): (c[0], c[1], heading)}, ball=ball)
-    ref = Referee(timeout=5.0, kicker_offset=KICKER_OFFSET, team="blue")
+    ref = EpisodeReferee(timeout=5.0, kicker_offset=KICKER_OFFSET, team="blue")
     ref.set_play("123", {"A": 0, "B": 1, "C": 2})
     obs = run(sim, 3.0, script(True))
     for o in obs:

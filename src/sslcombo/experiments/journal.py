@@ -24,8 +24,8 @@ VERSION = 1
 
 
 #: package parts that do not decide a trial's result, left out of ``code_hash``: the experiments
-#: package itself except its trial classification (a parsed scenario is in the fingerprint
-#: already), the viewer, the network protocols, the CLI
+#: package itself except the trial's record (the referee in ``runner`` classifies it; a parsed
+#: scenario is in the fingerprint already), the viewer, the network protocols, the CLI
 _NOT_IN_TRIALS = ("experiments/", "viewer/", "protocol/", "cli.py")
 _IN_TRIALS = ("experiments/trials.py",)
 

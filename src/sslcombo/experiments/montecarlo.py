@@ -13,11 +13,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..errors import ConfigError
+from ..runner.outcome import FAILURE_CLASSES
 from ..scenario import Scenario
 from .backends import Backend, make_backend
 from .journal import Journal
 from .stats import rate
-from .trials import EXTRA_CLASSES, FAILURE_CLASSES, TrialTask, run_trial, trial_plant, trial_seed
+from .trials import EXTRA_CLASSES, TrialTask, run_trial, trial_plant, trial_seed
 
 JOURNAL_NAME = "trials.jsonl"
 RECORDINGS_DIR = "recordings"

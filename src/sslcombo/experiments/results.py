@@ -19,9 +19,9 @@ from datetime import datetime, timezone
 from pathlib import Path
 
 from .. import __version__
+from ..runner.outcome import FAILURE_CLASSES
 from .montecarlo import TrialSet
 from .stats import wilson
-from .trials import FAILURE_CLASSES
 
 FORMAT = "sslcombo-results"
 VERSION = 1

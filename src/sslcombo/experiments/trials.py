@@ -1,7 +1,8 @@
-"""One Monte Carlo trial: its seed, the call of the real episode runner, and its classification.
+"""One Monte Carlo trial: its seed, the call of the real episode runner, and its record.
 
 ``run_trial`` is what a worker process executes; it returns a JSON-able record, the unit that
-the journal stores and the summary counts. Trial ``i`` of a scenario with seed ``s`` always gets
+the journal stores and the summary counts. The trial's class (``cls``) is the episode referee's
+verdict (``runner.outcome.trial_class``); nothing here judges a trial again. Trial ``i`` of a scenario with seed ``s`` always gets
 the same seed, derived from ``np.random.SeedSequence(s).spawn(...)[i]`` (the spawn key ``(i,)``),
 so a trial's result does not depend on how many trials run, on how many workers run them, or
 in which order they finish.
@@ -19,10 +20,8 @@ import numpy as np
 from ..errors import ConfigError
 from ..scenario import Scenario
 
-#: failure classes of a trial that did not score from C's shot, in the order tables show them
-FAILURE_CLASSES = ("missed_redirect", "intercepted", "saved", "wide", "timeout")
-#: classes beyond the runner's own: a trial the runner did not classify, or one that raised
-EXTRA_CLASSES = ("unclassified", "error")
+#: the class beyond the referee's own: a trial that raised
+EXTRA_CLASSES = ("error",)
 #: events kept per trial record (the first ones: kicks, touches, the goal)
 MAX_EVENTS = 40
 
@@ -93,27 +92,6 @@ def _event(e) -> dict:
             "team": getattr(e, "team", None), "robot_id": _jsonable(getattr(e, "robot_id", None))}
 
 
-def shooter_role(play: str | None) -> str:
-    """The role whose shot counts: A in the shoot play, C in the direct pass and the 1-2-3 shoot."""
-    return "A" if play == "shoot" else "C"
-
-
-def classify(outcome: str, failure: str | None, play: str | None = None, scorer: str | None = None) -> str:
-    """The class of a trial: "success", one of FAILURE_CLASSES, or "unclassified".
-
-    Success is a goal from the shooter's shot (C's, or A's in the shoot play). A goal scored by
-    another robot (B's redirect going straight in) never reached the shooter, so it counts as
-    ``missed_redirect``, as the referee defines that class.
-    """
-    if failure is None:
-        if outcome != "goal":
-            return "unclassified"
-        if scorer is not None and scorer != shooter_role(play):
-            return "missed_redirect"
-        return "success"
-    return failure if failure in FAILURE_CLASSES else "unclassified"
-
-
 def run_trial(task: TrialTask) -> dict:
     """Run one trial through the real episode runner; return its record (never raises)."""
     t0 = time.perf_counter()
@@ -126,7 +104,7 @@ def run_trial(task: TrialTask) -> dict:
         res = run_episode(task.scenario, task.seed, record=task.record_path is not None, plant_seed=task.plant_seed)
         metrics = _jsonable(res.metrics or {})
         rec.update(outcome=res.outcome, failure=res.failure, play=res.play, duration=_jsonable(res.duration),
-                   cls=classify(res.outcome, res.failure, res.play, metrics.get("scorer")),
+                   cls=res.trial_class,
                    events=[_event(e) for e in tuple(res.events or ())[:MAX_EVENTS]], metrics=metrics)
         if task.record_path is not None and res.recording is not None:
             from .. import recording

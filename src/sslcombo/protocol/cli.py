@@ -98,8 +98,7 @@ def serve(field_name, vision_name, profile, n_blue, n_yellow, scenario, opponent
                        + ("" if no_grsim else f", grSim {server.port('grsim')}"), err=True)
             server.serve(duration=duration)
         if episode and referee is not None:
-            if referee.outcome is None:
-                referee._end("timeout", "timeout", sim_.time)
+            referee.time_out(float(sim_.time))
             click.echo(json.dumps({"outcome": referee.outcome, "failure": referee.failure, "play": referee.play,
                                    "duration": referee.end_time, "metrics": referee.summary()}, default=str))
     except SslComboError as exc:

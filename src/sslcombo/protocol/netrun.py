@@ -46,13 +46,13 @@ def scenario_server_parts(scenario, seed: int, opponents_in_server: bool = True)
     False (then yellow takes commands from the network like blue).
     """
     from ..runner.episode import build
-    from ..runner.outcome import Referee
+    from ..runner.outcome import EpisodeReferee
     from ..runner.setup import ROLE_IDS
 
     s = _scenario(scenario)
     setup = build(s, seed)
     sim, yellow_wm, opponents, ours = setup.sim, setup.yellow_wm, setup.opponents, setup.ours
-    referee = Referee(timeout=s.timeout, kicker_offset=ours.kicker_offset, team="blue")
+    referee = EpisodeReferee(timeout=s.timeout, kicker_offset=ours.kicker_offset, team="blue")
     referee.set_play(s.play if s.play != "auto" else "", {r: ROLE_IDS[r] for r in s.attackers})
     controllers = {}
     if opponents_in_server:
@@ -84,7 +84,7 @@ def _ai_main(conn, scenario, protocol: str, sim_host: str, blue_port: int, grsim
         return
     try:
         # build the AI before saying ready, so imports and compilation do not eat into the episode
-        proc._setup()
+        proc.setup()
         conn.send(("ready", proc.vision_port))  # the server adds the port to its targets, then serves
         summary = proc.run()
         conn.send(("done", summary))
@@ -133,8 +133,7 @@ def run_episode_over_udp(scenario, seed: int, *, protocol: str = "simulation", l
             server.on_step = on_step
             limit = wall_timeout if wall_timeout is not None else 120.0 + 30.0 * s.timeout
             server.serve(wall_limit=limit)
-            if referee.outcome is None:
-                referee._end("timeout", "timeout", float(sim.time))
+            referee.time_out(float(sim.time))
             server_counts = {**server.counter.as_dict(), "lockstep_timeouts": server.lockstep_timeouts}
         finally:
             ai_summary = _stop(parent, proc)

@@ -93,7 +93,10 @@ class TeamProcess:
     def vision_port(self) -> int:
         return self.input.vision.port
 
-    def _setup(self) -> None:
+    def setup(self) -> None:
+        """Build the world model and the AI for the field and ball of the geometry packet (if one
+        came; else the Division B field), in the frame of the side we play on. ``tick`` and ``run``
+        call it when needed; call it early to compile the AI before the first frame."""
         from ..world.model import WorldModel
 
         if self.field is None:
@@ -132,10 +135,10 @@ class TeamProcess:
     def tick(self, frames) -> None:
         """Feed ``frames`` (already in our frame), tick the AI, send the commands."""
         if self.world is None:
-            self._setup()
+            self.setup()
         if self.input.side != self._side:
             log.info("side changed: the world model starts afresh")
-            self._setup()
+            self.setup()
             return
         for f in frames:
             self.world.update(f)
@@ -164,7 +167,7 @@ class TeamProcess:
         cfg = self.config
         self.wait_geometry()
         if self.world is None:
-            self._setup()  # build the AI now: fail fast, and compile before the first frame
+            self.setup()  # build the AI now: fail fast, and compile before the first frame
         t_start = None
         last_seen = time.monotonic()
         last_hello = -1.0
@@ -225,10 +228,9 @@ def team_ai_factory(team: str, profile_name: str = "modern", speed_limit: float 
         kw: dict = {"team": team, "redirect": RedirectModel(), "dt": dt}
         prof_name, limit = profile_name, speed_limit
         if scenario is not None:
-            from ..runner.episode import _play_params
-            from ..runner.setup import ROLE_IDS
+            from ..runner.setup import ROLE_IDS, play_params
 
-            kw["params"] = _play_params(scenario)
+            kw["params"] = play_params(scenario)
             kw["roles"] = {r: ROLE_IDS[r] for r in scenario.attackers}
             prof_name, limit = scenario.profile, scenario.speed_limit if limit is None else limit
         profile = load_robot_profile(prof_name).limited(limit)

@@ -4,7 +4,7 @@
 the opponents' profile, the vision profile), places the robots at their seeded, jittered start
 poses with the ball at A's kicker, and then, every control step, feeds the delivered vision
 frames to each team's own world model, ticks our ``TeamAI`` (blue) and the opponents (yellow),
-and steps the simulator with both teams' commands. The ``Referee`` ends the episode at a goal,
+and steps the simulator with both teams' commands. The ``EpisodeReferee`` ends the episode at a goal,
 an interception, the ball leaving the field or stopping, or the timeout; the loop is bounded by
 the timeout in control steps, so it never hangs.
 
@@ -35,12 +35,12 @@ from ..sim.config import RobotSpec, SimConfig
 from ..sim.engines import CONTROL_DT, PHYSICS_DT, make_engine
 from ..sim.plant import Plant, draw_plant, load_plant_profile
 from ..stp.actuation import Actuation, RobotActuation
-from ..stp.team import PlayParams, TeamAI
+from ..stp.team import TeamAI
 from ..world.ball_model import load_ball
 from ..world.model import WorldModel
 from ..world.response import RobotResponse
-from .outcome import Referee
-from .setup import ROLE_IDS, start_poses
+from .outcome import EpisodeReferee, trial_class
+from .setup import ROLE_IDS, play_params, start_poses
 
 
 
@@ -49,37 +49,23 @@ class EpisodeResult:
     """How one episode ended."""
 
     outcome: str  #: "goal", "intercepted", "out_of_field", "ball_stopped" or "timeout"
-    failure: str | None  #: None (goal), "missed_redirect", "intercepted", "saved", "wide" or "timeout"
+    failure: str | None  #: None (a goal from the shooter's shot) or one of ``outcome.FAILURE_CLASSES``
     play: str  #: the play that ran ("shoot", "direct-pass", "123"; "select" if none started)
     duration: float  #: [s] simulated time until the end
     events: tuple  #: the simulator's events as dicts {"t", "kind", "team", "id", "detail"}
-    metrics: dict  #: per-episode figures (see ``Referee.summary``) plus the selection's decisions
+    metrics: dict  #: per-episode figures (see ``EpisodeReferee.summary``) plus the selection's decisions
     recording: dict | None = None  #: ``sslcombo.recording`` document when ``record=True``
     scenario: str = ""
     seed: int = 0
 
     @property
     def success(self) -> bool:
-        return self.outcome == "goal"
+        return self.trial_class == "success"
 
-
-TEAM_KEYS = tuple(f for f in PlayParams.__slots__ if f not in (
-    "pass_speed", "redirect_speed", "shot_speed", "b_control", "play", "positioning"))
-
-
-def _play_params(s: Scenario) -> PlayParams:
-    """Our team's parameters: the scenario's speeds, B's control, play and positioning, plus any
-    of ``TEAM_KEYS`` from the scenario's ``[extra.team]`` table (e.g. ``pass_test = "region"``)."""
-    team = s.extra.get("team", {}) if isinstance(s.extra, dict) else {}
-    if not isinstance(team, dict):
-        raise ConfigError(f"scenario {s.name!r}: extra.team must be a table of play parameters, got {team!r}")
-    unknown = sorted(set(team) - set(TEAM_KEYS))
-    if unknown:
-        raise ConfigError(f"scenario {s.name!r}: unknown play parameters {unknown} in extra.team; "
-                          f"expected some of {list(TEAM_KEYS)}")
-    extra = {k: tuple(v) if isinstance(v, list) else v for k, v in team.items()}
-    return PlayParams(pass_speed=s.speeds.pass_, redirect_speed=s.speeds.redirect, shot_speed=s.speeds.shot,
-                      b_control=s.b_control, play=s.play, positioning=s.positioning, **extra)
+    @property
+    def trial_class(self) -> str:
+        """"success" or the failure class, as the episode's referee judged it (``outcome.trial_class``)."""
+        return trial_class(self.outcome, self.failure)
 
 
 @dataclass(frozen=True, slots=True)
@@ -123,7 +109,7 @@ def build(s: Scenario, seed: int, plant_seed: int | None = None) -> EpisodeSetup
     plant or the simulator's config (``tests/runner/test_plant_hidden.py`` checks it).
     """
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
-        raise ConfigError(f"seed must be an integer, got {seed!r}")
+        raise ConfigError(f"episode seed must be an integer, got {seed!r}")
     root = np.random.default_rng(int(seed))
     sim_rng, jitter_rng = root.spawn(2)
     fld = s.field
@@ -163,7 +149,7 @@ def build(s: Scenario, seed: int, plant_seed: int | None = None) -> EpisodeSetup
     # one, or the calibrated one; never the plant's draws.
     blue_wm = WorldModel(fld, ball, our_team="blue", attack_positive_x=True, response=response)
     roles = {r: ROLE_IDS[r] for r in s.attackers}
-    team = TeamAI(fld, ours, ball, team="blue", params=_play_params(s), roles=roles, redirect=redirect, dt=CONTROL_DT,
+    team = TeamAI(fld, ours, ball, team="blue", params=play_params(s), roles=roles, redirect=redirect, dt=CONTROL_DT,
                   actuation=actuation)
     opponents = OpponentTeam(fld, theirs, ball, [o.kind for o in s.opponents],
                              [(p.x, p.y) for p in poses.opponents], team="yellow", world_attacks_positive_x=False,
@@ -187,7 +173,7 @@ def run_episode(scenario: Scenario, seed: int, *, record: bool = False, plant_se
     setup = build(s, seed, plant_seed)
     sim, blue_wm, team, yellow_wm, opponents, ours = (setup.sim, setup.blue_wm, setup.team, setup.yellow_wm,
                                                       setup.opponents, setup.ours)
-    ref = Referee(timeout=s.timeout, kicker_offset=ours.kicker_offset, team="blue")
+    ref = EpisodeReferee(timeout=s.timeout, kicker_offset=ours.kicker_offset, team="blue")
     doc = None
     if record:
         doc = recording.new_recording(s.field, {
@@ -221,8 +207,7 @@ def run_episode(scenario: Scenario, seed: int, *, record: bool = False, plant_se
             break
     else:  # the loop bound is one step past the timeout, so the referee has ended it; be safe
         ref.observe(obs.truth, ())
-        if ref.outcome is None:
-            ref._end("timeout", "timeout", float(obs.time))
+        ref.time_out(float(obs.time))
     metrics = ref.summary(b_pos_at or None)
     metrics["decisions"] = [d.to_dict() for d in team.decisions]
     metrics["plant"] = setup.plant.to_dict()
@@ -235,7 +220,7 @@ def run_episode(scenario: Scenario, seed: int, *, record: bool = False, plant_se
                          metrics, doc, s.name, int(seed))
 
 
-def _remember_positions(ref: Referee, truth, roles: dict, out: dict, contact_offset: float) -> None:
+def _remember_positions(ref: EpisodeReferee, truth, roles: dict, out: dict, contact_offset: float) -> None:
     """The redirect's reference line at B's kick, for its direction error: from the ball (where B
     kicked it) to C's contact point (``contact_offset`` [m] in front of C's centre along its heading),
     which is where B aims; C's centre would put a perfect redirect several degrees off."""

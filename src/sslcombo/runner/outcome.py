@@ -1,5 +1,8 @@
 """Referee of an episode: watches the simulator's truth and events and says how the play ended.
 
+The one authority on how an episode (a Monte Carlo trial) ended: ``EpisodeReferee`` judges,
+its ``Verdict`` is the result, and ``trial_class`` is what the experiments count.
+
 An explicit state machine over the ball's journey (``Stage``): waiting for the first kick,
 travelling to the redirector (B in the 1-2-3 shoot), travelling to the shooter, shot away.
 It ends the episode at the first of: a goal, an opponent touching the ball, the ball leaving the
@@ -7,7 +10,8 @@ field, the ball stopping after it was kicked, or the timeout; and it classifies 
 failed:
 
 - ``missed_redirect``: the ball never got to the shooter (B did not redirect it, or its kick
-  did not reach C; in a direct play, the pass did not reach C);
+  did not reach C; in a direct play, the pass did not reach C); also a goal scored straight
+  from another robot's kick (B's redirect going in), which is a goal but not the play's;
 - ``intercepted``: an opponent touched the ball before the shot;
 - ``saved``: an opponent touched the ball after the shot;
 - ``wide``: the shot left the field or stopped outside the goal;
@@ -25,8 +29,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..errors import InputError
+
 OUTCOMES = ("goal", "intercepted", "out_of_field", "ball_stopped", "timeout")
-FAILURES = (None, "missed_redirect", "intercepted", "saved", "wide", "timeout")
+#: why a play failed, in the order tables show them
+FAILURE_CLASSES = ("missed_redirect", "intercepted", "saved", "wide", "timeout")
+FAILURES = (None, *FAILURE_CLASSES)  #: a verdict's failure: None for a success
+TRIAL_CLASSES = ("success", *FAILURE_CLASSES)  #: what ``trial_class`` returns
 
 STOP_SPEED = 0.03  #: [m/s] below this the ball counts as stopped ...
 STOP_TIME = 0.25  #: [s] ... once it stayed so slow this long after a kick
@@ -43,6 +52,41 @@ class Stage(enum.Enum):
     SHOT = "shot"  #: the shooter has kicked it
 
 
+def trial_class(outcome: str, failure: str | None) -> str:
+    """The class of an episode the referee ended: "success" (a goal from the shooter's shot, the
+    only ending without a failure) or its failure class."""
+    if failure is None:
+        if outcome != "goal":
+            raise InputError(f"an episode without a failure must end in a goal, got outcome {outcome!r}")
+        return "success"
+    if failure not in FAILURE_CLASSES:
+        raise InputError(f"unknown failure class {failure!r}; expected None or one of {list(FAILURE_CLASSES)}")
+    return failure
+
+
+@dataclass(frozen=True, slots=True)
+class Verdict:
+    """How an episode ended, as its referee judged it."""
+
+    outcome: str  #: one of OUTCOMES
+    failure: str | None  #: None (a goal from the shooter's shot) or one of FAILURE_CLASSES
+    time: float  #: [s] simulated time of the end
+
+    def __post_init__(self) -> None:
+        if self.outcome not in OUTCOMES:
+            raise InputError(f"unknown episode outcome {self.outcome!r}; expected one of {list(OUTCOMES)}")
+        trial_class(self.outcome, self.failure)
+
+    @property
+    def success(self) -> bool:
+        return self.failure is None
+
+    @property
+    def trial_class(self) -> str:
+        """"success" or the failure class (see ``trial_class``)."""
+        return trial_class(self.outcome, self.failure)
+
+
 @dataclass(frozen=True, slots=True)
 class Kick:
     """One kick of ours or theirs, with the ball velocity just before and after it."""
@@ -55,8 +99,9 @@ class Kick:
 
 
 @dataclass(slots=True)
-class Referee:
-    """Feed it every control step with ``observe``; ``result`` is set once the episode is over.
+class EpisodeReferee:
+    """Feed it every control step with ``observe``; ``verdict`` is set once the episode is over
+    (``time_out`` ends it at the time limit if a loop stops feeding it first).
 
     ``roles`` (role name -> our robot id) and ``play`` can change while the AI is selecting;
     the stages use the latest: the shooter is C in the direct play and the 1-2-3 shoot, A in the
@@ -69,9 +114,7 @@ class Referee:
     play: str = ""
     roles: dict = field(default_factory=dict)
     stage: Stage = Stage.HELD
-    outcome: str | None = None
-    failure: str | None = None
-    end_time: float | None = None
+    verdict: Verdict | None = None  #: how the episode ended (None while it runs)
     kicks: list = field(default_factory=list)
     events: list = field(default_factory=list)
     metrics: dict = field(default_factory=dict)
@@ -102,6 +145,19 @@ class Referee:
     def redirector(self) -> str | None:
         return "B" if self.play == "123" else None
 
+    @property
+    def outcome(self) -> str | None:
+        return None if self.verdict is None else self.verdict.outcome
+
+    @property
+    def failure(self) -> str | None:
+        return None if self.verdict is None else self.verdict.failure
+
+    @property
+    def end_time(self) -> float | None:
+        """[s] when the episode ended (None while it runs)."""
+        return None if self.verdict is None else self.verdict.time
+
     # -- feeding ----------------------------------------------------------------------------
     def observe(self, truth, events) -> bool:
         """Take one step's truth and events; True once the episode is over."""
@@ -119,13 +175,19 @@ class Referee:
                 self._on_event(ev, truth)
         if self.outcome is None:
             self._check_motion(t, truth)
-        if self.outcome is None and t >= self.timeout - 1e-9:
-            self._end("timeout", "timeout", t)
+        if t >= self.timeout - 1e-9:
+            self.time_out(t)
         self._prev_ball_vel = ball_vel
         return self.outcome is not None
 
+    def time_out(self, t: float) -> Verdict:
+        """End the episode as a ``timeout`` at ``t`` [s], unless it has ended already; the verdict."""
+        if self.verdict is None:
+            self._end("timeout", "timeout", t)
+        return self.verdict
+
     def _end(self, outcome: str, failure: str | None, t: float) -> None:
-        self.outcome, self.failure, self.end_time = outcome, failure, t
+        self.verdict = Verdict(outcome, failure, float(t))
 
     def _before_shot(self) -> bool:
         return self.stage is not Stage.SHOT
@@ -135,8 +197,10 @@ class Referee:
         t = float(ev.t)
         if kind == "goal":
             if _scored_by(ev, float(truth.ball_pos[0]), self.team):
-                self._end("goal", None, t)
-                self.metrics["scorer"] = self._role_of_last_kick()
+                scorer = self._role_of_last_kick()
+                self.metrics["scorer"] = scorer
+                # a goal straight from another robot's kick (B's redirect) never reached the shooter
+                self._end("goal", None if scorer in (None, self.shooter) else "missed_redirect", t)
             else:
                 self.metrics["own_goal"] = True
                 self._end("out_of_field", "missed_redirect" if self._before_shot() else "wide", t)

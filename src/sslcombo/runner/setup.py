@@ -1,4 +1,4 @@
-"""Start of an episode: the seeded start poses of a scenario and the simulator built from it.
+"""Start of an episode: the seeded start poses of a scenario and our team's play parameters.
 
 Our robots are blue, ids 0, 1, 2 for the roles A, B, C; the opponents are yellow, ids 0.. in
 the scenario's order. Every start position gets the scenario's Gaussian jitter (clipped at
@@ -17,12 +17,16 @@ from ..errors import ConfigError
 from ..geometry.field import Field
 from ..profiles import RobotProfile
 from ..scenario import Scenario
+from ..stp.params import PlayParams
 from ..world.ball_model import TwoPhaseBall
 
 ROLE_IDS = {"A": 0, "B": 1, "C": 2}  #: our robot id of each scenario role
 JITTER_CLIP = 3.0  #: jitter is clipped at this many sigma
 BALL_GAP = 0.001  #: [m] gap between A's kicker face and the ball at the start
 REDRAWS = 20  #: jitter draws tried before falling back to the nominal poses
+#: play parameters a scenario may set in its ``[extra.team]`` table (the others come from its fields)
+TEAM_KEYS = tuple(f for f in PlayParams.__slots__ if f not in (
+    "pass_speed", "redirect_speed", "shot_speed", "b_control", "play", "positioning"))
 
 
 @dataclass(frozen=True, slots=True)
@@ -39,6 +43,21 @@ class StartPoses:
     attackers: dict  #: role -> Pose
     opponents: tuple[Pose, ...]
     ball: tuple[float, float]  #: [m]
+
+
+def play_params(s: Scenario) -> PlayParams:
+    """Our team's parameters: the scenario's speeds, B's control, play and positioning, plus any
+    of ``TEAM_KEYS`` from the scenario's ``[extra.team]`` table (e.g. ``pass_test = "region"``)."""
+    team = s.extra.get("team", {}) if isinstance(s.extra, dict) else {}
+    if not isinstance(team, dict):
+        raise ConfigError(f"scenario {s.name!r}: extra.team must be a table of play parameters, got {team!r}")
+    unknown = sorted(set(team) - set(TEAM_KEYS))
+    if unknown:
+        raise ConfigError(f"scenario {s.name!r}: unknown play parameters {unknown} in extra.team; "
+                          f"expected some of {list(TEAM_KEYS)}")
+    extra = {k: tuple(v) if isinstance(v, list) else v for k, v in team.items()}
+    return PlayParams(pass_speed=s.speeds.pass_, redirect_speed=s.speeds.redirect, shot_speed=s.speeds.shot,
+                      b_control=s.b_control, play=s.play, positioning=s.positioning, **extra)
 
 
 def _first_target(s: Scenario, pos: dict, fld: Field) -> np.ndarray:
