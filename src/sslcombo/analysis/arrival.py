@@ -63,7 +63,8 @@ def check_model(model: str) -> str:
     return model
 
 
-def _vec2(name: str, value) -> np.ndarray:
+def finite_vec2(name: str, value) -> np.ndarray:
+    """``value`` as a read-only, finite (2,) float array, or InputError naming ``name``."""
     try:
         a = np.array(value, dtype=float)
     except (TypeError, ValueError) as exc:
@@ -76,7 +77,8 @@ def _vec2(name: str, value) -> np.ndarray:
     return a
 
 
-def _limit(name: str, value, allow_inf: bool = False) -> float:
+def positive_limit(name: str, value, allow_inf: bool = False) -> float:
+    """``value`` as a float > 0 (and finite unless ``allow_inf``), or InputError naming ``name``."""
     try:
         f = float(value)
     except (TypeError, ValueError) as exc:
@@ -100,12 +102,12 @@ class RobotMotion:
     vmax: float = float("inf")  #: [m/s] speed cap (> 0; inf: none, which ``bang-bang`` refuses)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "pos", _vec2("robot position", self.pos))
-        object.__setattr__(self, "vel", _vec2("robot velocity", self.vel))
-        object.__setattr__(self, "acc", _limit("robot acceleration", self.acc))
-        brake = self.acc if self.brake is None else _limit("robot braking", self.brake)
+        object.__setattr__(self, "pos", finite_vec2("robot position", self.pos))
+        object.__setattr__(self, "vel", finite_vec2("robot velocity", self.vel))
+        object.__setattr__(self, "acc", positive_limit("robot acceleration", self.acc))
+        brake = self.acc if self.brake is None else positive_limit("robot braking", self.brake)
         object.__setattr__(self, "brake", brake)
-        object.__setattr__(self, "vmax", _limit("robot speed cap vmax", self.vmax, allow_inf=True))
+        object.__setattr__(self, "vmax", positive_limit("robot speed cap vmax", self.vmax, allow_inf=True))
 
     @classmethod
     def from_profile(cls, pos, vel, profile, speed_limit: float | None = None) -> "RobotMotion":
@@ -215,22 +217,22 @@ def reachable_disc_time(d, v, a):
 # -- public functions ------------------------------------------------------------------------
 def arrival_time_paper(pos, vel, acc, targets) -> np.ndarray:
     """``paper`` arrival time [s] from ``pos`` [m] with ``vel`` [m/s] and accel ``acc`` [m/s^2]."""
-    pos, vel = _vec2("pos", pos), _vec2("vel", vel)
-    return paper_time(_targets(targets) - pos, vel, _limit("acc", acc))
+    pos, vel = finite_vec2("pos", pos), finite_vec2("vel", vel)
+    return paper_time(_targets(targets) - pos, vel, positive_limit("acc", acc))
 
 
 def arrival_time_reachable_disc(pos, vel, acc, targets) -> np.ndarray:
     """``reachable-disc`` arrival time [s]: first t with |x - pos - vel t| <= acc t^2 / 2."""
-    pos, vel = _vec2("pos", pos), _vec2("vel", vel)
-    return reachable_disc_time(_targets(targets) - pos, vel, _limit("acc", acc))
+    pos, vel = finite_vec2("pos", pos), finite_vec2("vel", vel)
+    return reachable_disc_time(_targets(targets) - pos, vel, positive_limit("acc", acc))
 
 
 def arrival_time_bangbang(pos, vel, targets, vmax, acc, brake) -> np.ndarray:
     """``bang-bang`` arrival time [s] (at rest on the target): ``motion.bangbang.time_to_reach``."""
     from ..motion.bangbang import time_to_reach
 
-    return time_to_reach(_vec2("pos", pos), _vec2("vel", vel), _targets(targets), _limit("vmax", vmax),
-                         _limit("acc", acc), _limit("brake", brake))
+    return time_to_reach(finite_vec2("pos", pos), finite_vec2("vel", vel), _targets(targets), positive_limit("vmax", vmax),
+                         positive_limit("acc", acc), positive_limit("brake", brake))
 
 
 def arrival_times(robot: RobotMotion, targets, model: str = "paper") -> np.ndarray:

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
-from .arrival import _limit, _vec2
+from .arrival import finite_vec2, positive_limit
 
 
 @dataclass(frozen=True, slots=True)
@@ -68,10 +68,10 @@ def apollonius_boundary(p1, a1, p2, a2, rtol: float = 1e-12) -> ApolloniusBounda
 
     ``|a1 - a2| <= rtol * max(a1, a2)`` is treated as equal (the perpendicular bisector).
     """
-    p1 = _vec2("p1", p1)
-    p2 = _vec2("p2", p2)
-    a1 = _limit("a1", a1)
-    a2 = _limit("a2", a2)
+    p1 = finite_vec2("p1", p1)
+    p2 = finite_vec2("p2", p2)
+    a1 = positive_limit("a1", a1)
+    a2 = positive_limit("a2", a2)
     d = p2 - p1
     dist = float(np.hypot(d[0], d[1]))
     if dist == 0:

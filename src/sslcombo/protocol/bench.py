@@ -67,9 +67,9 @@ def over_udp(steps: int) -> tuple[float, int]:
     try:
         t = time.perf_counter()
         for _ in range(steps):
-            published = server._published
+            published = server.published
             server.step()
-            if server._published > published:
+            if server.published > published:
                 frames = proc.input.poll(1.0)
                 if frames:
                     proc.tick(frames)

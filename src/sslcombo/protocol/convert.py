@@ -80,12 +80,13 @@ class Side:
         return Side(team, flip=not attacks_positive)
 
 
-def _finite(*values: float) -> bool:
+def all_finite(*values: float) -> bool:
+    """Whether every value is a finite number (no NaN, no infinity)."""
     return all(math.isfinite(v) for v in values)
 
 
 def _coord_ok(x: float, y: float) -> bool:
-    return _finite(x, y) and abs(x) <= MAX_COORD and abs(y) <= MAX_COORD
+    return all_finite(x, y) and abs(x) <= MAX_COORD and abs(y) <= MAX_COORD
 
 
 # -- vision: detection frames ---------------------------------------------------------------
@@ -96,7 +97,7 @@ def detection_to_frame(det, side: Side) -> tuple[VisionFrame | None, list[str]]:
     The frame itself is None (reason "bad_value") when its timestamps are not finite times.
     """
     drops: list[str] = []
-    if not (_finite(det.t_capture, det.t_sent) and 0 <= det.t_capture <= MAX_TIME and 0 <= det.t_sent <= MAX_TIME):
+    if not (all_finite(det.t_capture, det.t_sent) and 0 <= det.t_capture <= MAX_TIME and 0 <= det.t_sent <= MAX_TIME):
         return None, ["bad_value"]
     balls = []
     for b in det.balls[:MAX_ITEMS]:
@@ -249,7 +250,7 @@ def geometry_to_ball(geom, base: TwoPhaseBall) -> TwoPhaseBall:
     if geom.HasField("models") and geom.models.HasField("straight_two_phase"):
         m = geom.models.straight_two_phase
         slide, roll, k = abs(m.acc_slide), abs(m.acc_roll), m.k_switch
-        if _finite(slide, roll, k) and 0 < roll < slide < 100 and 0 < k < 1:
+        if all_finite(slide, roll, k) and 0 < roll < slide < 100 and 0 < k < 1:
             out = replace(out, acc_slide=slide, acc_roll=roll, k_switch=k)
     r = geom.field.ball_radius / MM if geom.field.HasField("ball_radius") else None
     if r is not None and math.isfinite(r) and 0.01 < r < 0.05:
@@ -317,7 +318,7 @@ class IncomingCommand:
 
 
 def _sane_motion(a: float, b: float, w: float) -> bool:
-    return _finite(a, b, w) and math.hypot(a, b) <= MAX_SPEED and abs(w) <= MAX_ANGULAR
+    return all_finite(a, b, w) and math.hypot(a, b) <= MAX_SPEED and abs(w) <= MAX_ANGULAR
 
 
 def robot_control_to_incoming(rc, dribbler_full_rpm: float = DRIBBLER_FULL_RPM
@@ -345,7 +346,7 @@ def robot_control_to_incoming(rc, dribbler_full_rpm: float = DRIBBLER_FULL_RPM
         kick = c.kick_speed if c.HasField("kick_speed") else 0.0
         angle = c.kick_angle if c.HasField("kick_angle") else 0.0
         rpm = c.dribbler_speed if c.HasField("dribbler_speed") else 0.0
-        if not (_sane_motion(a, b, w) and _finite(kick, angle, rpm) and 0 <= kick <= MAX_KICK
+        if not (_sane_motion(a, b, w) and all_finite(kick, angle, rpm) and 0 <= kick <= MAX_KICK
                 and abs(angle) <= 90 and abs(rpm) <= MAX_RPM):
             drops.append(("bad_value", f"robot {c.id}"))
             continue
@@ -384,7 +385,7 @@ def grsim_to_incoming(cmds) -> tuple[str, list[IncomingCommand], list[tuple[str,
         if c.wheelsspeed:
             drops.append(("unsupported", f"robot {c.id}: wheel speeds"))
             continue
-        if not (_sane_motion(c.veltangent, c.velnormal, c.velangular) and _finite(c.kickspeedx, c.kickspeedz)
+        if not (_sane_motion(c.veltangent, c.velnormal, c.velangular) and all_finite(c.kickspeedx, c.kickspeedz)
                 and 0 <= c.kickspeedx <= MAX_KICK and 0 <= c.kickspeedz <= MAX_KICK):
             drops.append(("bad_value", f"robot {c.id}"))
             continue
@@ -418,7 +419,7 @@ def _opt(msg, name):
 
 def _teleport_ok(t: Teleport) -> bool:
     nums = [v for v in (t.x, t.y, t.theta) if v is not None] + [t.vx, t.vy]
-    if not _finite(*nums):
+    if not all_finite(*nums):
         return False
     if any(v is not None and abs(v) > MAX_COORD for v in (t.x, t.y)):
         return False

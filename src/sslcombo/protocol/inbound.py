@@ -138,7 +138,7 @@ def read_simulator_command(data: bytes, counter: DropCounter) -> SimulatorReques
         teleports, drops = convert.simulator_control_to_teleports(msg.control)
         if msg.control.HasField("simulation_speed"):
             s = msg.control.simulation_speed
-            if convert._finite(s) and 0 < s <= 1000:
+            if convert.all_finite(s) and 0 < s <= 1000:
                 speed = float(s)
             else:
                 drops.append(("bad_value", f"simulation_speed {s!r}"))

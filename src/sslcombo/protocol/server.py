@@ -166,6 +166,11 @@ class SimServer:
         self._geometry = convert.field_to_geometry(fld, ball, robot_radius=radius)
         self._kick_max = {s.key: s.profile.max_kick_speed for s in sim.specs}
 
+    @property
+    def published(self) -> int:
+        """Vision frames published so far (a step that publishes none leaves it unchanged)."""
+        return self._published
+
     # -- addresses --------------------------------------------------------------------------
     def port(self, name: str) -> int:
         """The bound port of "control", "blue", "yellow" or "grsim" (useful with port 0)."""

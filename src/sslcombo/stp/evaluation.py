@@ -131,10 +131,11 @@ class PassJudgement:
     ball_margin: float  #: [s] ball-aware test's margin (nan when not tested)
 
     def to_dict(self) -> dict:
-        return {"ok": self.ok, "region_margin": _num(self.region_margin), "ball_margin": _num(self.ball_margin)}
+        return {"ok": self.ok, "region_margin": json_float(self.region_margin),
+                "ball_margin": json_float(self.ball_margin)}
 
 
-def _num(v: float):
+def json_float(v: float):
     """A float for JSON: None for nan, a string for infinities."""
     if math.isnan(v):
         return None

@@ -103,7 +103,7 @@ class ShootPlay(_Attack):
                              ctx.opponent_profile)
         self.judgement = {"open_angle": line.choice.width}
         if ctx.params.shot_test == "ball-aware":
-            self.judgement["shot_margin"] = ev._num(line.margin)
+            self.judgement["shot_margin"] = ev.json_float(line.margin)
         self.why = "A has a shoot line" if line.ok else "A has no shoot line"
         return line.ok
 
