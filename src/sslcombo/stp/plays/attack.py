@@ -30,7 +30,8 @@ from ..skills.shot_target import best_shot
 from ..tactics.holding import Hold
 from ..tactics.kicking import Pass, PrepareKick, Shoot
 from ..tactics.receiving import Receive
-from ..tactics.redirecting import Every, PositionForRedirect, PositionForShot, Redirect, RedirectCourse
+from ..tactics.redirecting import (Every, PositionForRedirect, PositionForShot, ReceiveAndRedirect,
+                                   RedirectCourse)
 from .common import PlayContext, Termination, TimeTo, pass_time, step_timeout
 
 
@@ -159,7 +160,7 @@ class DirectPlay(_Attack):
         return [
             PlayStep(StepDirect.SETUP.value, {"A": prepare, "C": pos_c}, ("A", "C"), p.setup_timeout),
             PlayStep(StepDirect.PASS.value, {"A": kick, "C": pos_c}, ("A",), p.kick_timeout),
-        ] + _finish(ctx, StepDirect.SHOOT.value, {"A": hold_a}, Redirect(c, "shoot"),
+        ] + _finish(ctx, StepDirect.SHOOT.value, {"A": hold_a}, ReceiveAndRedirect(c, "shoot"),
                     step_timeout(t_ac, p.arrival_slack))
 
 
@@ -246,9 +247,9 @@ class OneTwoThreePlay(_Attack):
         return [
             PlayStep(Step123.SETUP.value, {"A": prepare, "B": pos_b, "C": pos_c}, ("A", "B", "C"), p.setup_timeout),
             PlayStep(Step123.PASS.value, {"A": kick, "B": pos_b, "C": pos_c}, ("A",), p.kick_timeout),
-            PlayStep(Step123.REDIRECT.value, {"A": hold_a, "B": Redirect(b), "C": pos_c}, ("B",),
+            PlayStep(Step123.REDIRECT.value, {"A": hold_a, "B": ReceiveAndRedirect(b), "C": pos_c}, ("B",),
                      step_timeout(t_ab, p.arrival_slack)),
-        ] + _finish(ctx, Step123.SHOOT.value, {"A": hold_a, "B": hold_b}, Redirect(c, "shoot"),
+        ] + _finish(ctx, Step123.SHOOT.value, {"A": hold_a, "B": hold_b}, ReceiveAndRedirect(c, "shoot"),
                     step_timeout(t_bc, p.arrival_slack))
 
 
@@ -258,7 +259,8 @@ def aim_from(ctx: PlayContext, world: WorldState, spot, shooter_id: int | None) 
     return ev.shoot_line(world, spot, shooter_id, ctx.profile, ctx.ball, geometric).target
 
 
-def _finish(ctx: PlayContext, name: str, others: dict, one_touch: Redirect, timeout: float) -> list[PlayStep]:
+def _finish(ctx: PlayContext, name: str, others: dict, one_touch: ReceiveAndRedirect,
+            timeout: float) -> list[PlayStep]:
     """C's last step(s): the one-touch shot, or (``c_finish="receive"``) receive, then shoot."""
     if ctx.params.c_finish == "one-touch":
         return [PlayStep(name, {**others, "C": one_touch}, ("C",), timeout)]

@@ -2,6 +2,6 @@
 
 Each tactic is a ``sslcombo.stp.play.Tactic``: ``tick(world, robot) -> TacticOutput(command,
 status, debug, note)``. Our team's: ``PrepareKick``, ``Pass``, ``Shoot``, ``PositionForRedirect``,
-``PositionForShot``, ``Redirect`` (B's direct play, and C's one-touch shot), ``Hold``. The
+``PositionForShot``, ``ReceiveAndRedirect`` (B's direct play, and C's one-touch shot), ``Hold``. The
 opponents': ``Stand``, ``Goalie``, ``Intercept`` (intercept a moving ball, else mark).
 """

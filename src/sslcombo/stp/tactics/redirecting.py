@@ -4,7 +4,7 @@ B (and C, whose shot is a direct play at the goal) runs one ``stp.skills.redirec
 skill from positioning to the kick: the skill's Step 1 (go to the spot, pre-aimed for the
 expected pass) is the *position-for-redirect* / *position-for-shot* tactic, and its Steps 3-5
 (meet the ball on time, turned so that the ball leaves towards the target, kick on contact) are
-the *redirect* tactic. Both tactics share the skill instance (``RedirectCourse``), so the play
+the *redirect* tactic (``ReceiveAndRedirect``; the skill is ``Redirect``). Both tactics share the skill instance (``RedirectCourse``), so the play
 can switch tactics between its steps while the robot keeps one continuous behaviour.
 *position-for-shot* (C, while the ball is still going to B) only holds the pre-aimed pose.
 """
@@ -21,8 +21,7 @@ from ..play import Tactic, TacticOutput, TacticStatus
 from ..skills.aim import aim_for_kick
 from ..skills.base import SkillContext, heading_vector
 from ..skills.move_to_pose import MoveToPose, MoveToPoseParams
-from ..skills.redirect import Redirect as RedirectSkill
-from ..skills.redirect import RedirectParams, RedirectState
+from ..skills.redirect import Redirect, RedirectParams, RedirectState
 
 Point = Callable[[WorldState], np.ndarray]  #: a point evaluated every frame
 
@@ -68,7 +67,7 @@ class RedirectCourse:
         self.passer = passer
         self.kick_speed = min(float(kick_speed), ctx.profile.max_kick_speed)
         self.expected_pass_speed = max(float(expected_pass_speed), 0.3)
-        self.skill = RedirectSkill(ctx, RedirectParams(mode=mode, kick_speed=float(kick_speed),
+        self.skill = Redirect(ctx, RedirectParams(mode=mode, kick_speed=float(kick_speed),
                                                        expected_pass_speed=self.expected_pass_speed))
         self.face_passer = face_passer  #: pre-aim at the passer (to receive) instead of for the redirect
         self.ticked = False  #: the skill has run (before that, only the pre-aim is used)
@@ -143,7 +142,7 @@ class PositionForShot(Tactic):
     """C's positioning before its pass comes: hold the spot turned for the one-touch shot.
 
     Drives to the pose only (no ball reaction), so a pass to someone else passing near C does
-    not pull C off its spot; the redirect skill takes over in the ``Redirect`` tactic.
+    not pull C off its spot; the redirect skill takes over in the ``ReceiveAndRedirect`` tactic.
     """
 
     name = "position-for-shot"
@@ -160,8 +159,10 @@ class PositionForShot(Tactic):
                             tuple(out.debug), out.status)
 
 
-class Redirect(Tactic):
-    """Meet the pass and kick it on to the target (succeeds on the kick, fails on a miss)."""
+class ReceiveAndRedirect(Tactic):
+    """Meet the pass and kick it on to the target (succeeds on the kick, fails on a miss).
+
+    Shown as "redirect" (or the name given, "shoot" for C's one-touch shot)."""
 
     name = "redirect"
 
