@@ -8,6 +8,9 @@ is still a dependency, it only hides the circle until run time.
 - Packages: the graph between the top-level parts (``sslcombo.runner``, ``sslcombo.world``,
   ``sslcombo.scenario``...) has no circle either, so ``runner`` and ``experiments`` (or ``world``
   and ``motion``) cannot lean on each other through different modules.
+- Errors: the package raises its own error types (``sslcombo.errors``), never a bare
+  ``ValueError`` or ``TypeError``; only ``SystemExit`` (command lines), ``NotImplementedError``
+  (abstract methods) and ``AssertionError`` (a broken invariant of our own code) are built-ins.
 - Private names: a ``_name`` belongs to its module. No ``from x import _name`` from another
   module, no ``module._name``, and no ``obj._name`` unless this module defines ``_name`` itself
   (a method, a field or a ``self._name``), which is how an object of another module's class
@@ -18,6 +21,7 @@ is still a dependency, it only hides the circle until run time.
 from __future__ import annotations
 
 import ast
+import builtins
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -25,6 +29,8 @@ SRC = Path(__file__).resolve().parents[1] / "src"
 PACKAGE = "sslcombo"
 #: ``obj._name`` accesses that are not reaching into our code (the standard library's public API)
 PUBLIC_UNDERSCORE = frozenset({"_replace", "_asdict", "_fields", "_make"})
+#: built-in exceptions the package may raise (see the module docstring)
+BUILTIN_RAISES = frozenset({"SystemExit", "NotImplementedError", "AssertionError"})
 
 
 @dataclass(frozen=True, slots=True)
@@ -229,6 +235,23 @@ def test_no_use_of_another_modules_private_names():
     assert private_uses(MODULES) == []
 
 
+def builtin_raises(modules: dict[str, Module]) -> list[str]:
+    """Every ``raise`` of a built-in exception type outside ``BUILTIN_RAISES``, as "path:line: name"."""
+    found = []
+    for mod in modules.values():
+        for node in ast.walk(mod.tree):
+            if isinstance(node, ast.Raise) and node.exc is not None:
+                exc = node.exc.func if isinstance(node.exc, ast.Call) else node.exc
+                if (isinstance(exc, ast.Name) and isinstance(getattr(builtins, exc.id, None), type)
+                        and exc.id not in BUILTIN_RAISES):
+                    found.append(f"{mod.path.relative_to(SRC)}:{node.lineno}: {exc.id}")
+    return found
+
+
+def test_the_package_raises_its_own_error_types():
+    assert builtin_raises(MODULES) == []
+
+
 def _probe(sources: dict[str, str]) -> dict[str, Module]:
     return {name: Module(name, SRC / (name.replace(".", "/") + ".py"), False, ast.parse(text))
             for name, text in sources.items()}
@@ -251,5 +274,8 @@ def test_the_checks_catch_what_they_are_for():
                     "m._helper (a private name of module m)", "obj._n (an attribute private to another module)",
                     "imports sslcombo.p._k, private to sslcombo.p"])
     assert _circles(_graph(_top, mods)) == []
+    raising = _probe({"sslcombo.r": "def f(x):\n    if x:\n        raise ValueError(x)\n    raise NotImplementedError\n"
+                                    "def g():\n    raise ConfigError('x')\n"})
+    assert [r.split(": ", 1)[1] for r in builtin_raises(raising)] == ["ValueError"]
     mods["sslcombo.p.e"] = _probe({"sslcombo.p.e": "from ..q import d\n"})["sslcombo.p.e"]
     assert _circles(_graph(_top, mods)) == [["sslcombo.p", "sslcombo.q"]]

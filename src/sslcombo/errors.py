@@ -16,6 +16,11 @@ class InputError(SslComboError, ValueError):
     """A runtime input (command, position, id, frame) is invalid."""
 
 
+class StateError(SslComboError, RuntimeError):
+    """An object was asked for something its state does not allow yet (e.g. a play's roles before
+    its applicability was judged)."""
+
+
 def require_finite(name: str, value: float) -> float:
     """Return ``value`` as float, or raise InputError naming it if it is NaN or infinite."""
     import math

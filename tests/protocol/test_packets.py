@@ -2,6 +2,7 @@
 
 import pytest
 
+from sslcombo.errors import InputError
 from sslcombo.frames import BallDetection, VisionFrame
 from sslcombo.protocol import convert
 from sslcombo.protocol.packets import MAX_PACKET, DropCounter, parse
@@ -76,5 +77,5 @@ def test_status_line_names_reasons():
     c.drop("garbage")
     c.drop("garbage")
     assert c.line() == "vision: ok detection 3; dropped garbage 2"
-    with pytest.raises(KeyError):
+    with pytest.raises(InputError, match="drop reason"):
         c.drop("no-such-reason")

@@ -13,6 +13,7 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.patches import Arc, Circle, FancyArrowPatch, Polygon, Rectangle
 
+from ..errors import InputError
 from ..geometry.field import Field
 from ..profiles import load_robot_profile
 from ..scenario import Scenario
@@ -161,7 +162,7 @@ def plot_trajectories(recordings: list[dict], classes: list[str], path: str | Pa
     fig = Figure(figsize=(8.0, 6.0), dpi=110)
     ax = fig.add_subplot()
     if not recordings:
-        raise ValueError("plot_trajectories needs at least one recording")
+        raise InputError(f"plot_trajectories needs at least one recording, got {len(recordings)}")
     fd = recordings[0]["field"]
     field = Field(**{k: fd[k] for k in Field.__dataclass_fields__ if k in fd})
     draw_field(ax, field)

@@ -104,14 +104,12 @@ class Journal:
             last = n == len(lines) - 1
             if last and line == b"":
                 break
+            if last:  # a complete record always ends with a newline: this is a torn write of a killed run
+                dropped += 1
+                break
             try:
                 obj = json.loads(line)
-                if last:  # a complete record always ends with a newline
-                    raise ValueError("no newline")
             except ValueError:
-                if last:  # torn write of a killed run: drop it
-                    dropped += 1
-                    break
                 raise ConfigError(f"journal {str(path)!r} line {n + 1} is not valid JSON; it is damaged "
                                   f"(delete it or run with --fresh)") from None
             if n == 0:

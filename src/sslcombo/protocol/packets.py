@@ -17,6 +17,8 @@ from collections import Counter
 from google.protobuf.message import DecodeError, Message
 from google.protobuf import unknown_fields
 
+from ..errors import InputError
+
 log = logging.getLogger("sslcombo.protocol")
 
 MAX_PACKET = 16384  #: [bytes] largest datagram accepted (ssl-vision geometry is ~3 KB)
@@ -58,7 +60,7 @@ class DropCounter:
 
     def drop(self, reason: str, detail: str = "") -> None:
         if reason not in REASONS:
-            raise KeyError(f"unknown drop reason {reason!r}; known: {sorted(REASONS)}")
+            raise InputError(f"unknown drop reason {reason!r}; known: {sorted(REASONS)}")
         self.dropped[reason] += 1
         now = time.monotonic()
         last = self._last_log.get(reason)

@@ -17,6 +17,7 @@ import enum
 from dataclasses import dataclass
 from typing import ClassVar, Protocol
 
+from ..errors import InputError, StateError
 from ..frames import RobotCommand
 from ..world.state import RobotState, WorldState
 
@@ -150,10 +151,11 @@ class Play(abc.ABC):
         """Start the play with ``assignment`` (role name -> robot id)."""
         missing = [r.name for r in self.roles() if r.name not in assignment]
         if missing:
-            raise ValueError(f"play {self.name!r}: roles {missing} are not assigned")
+            raise InputError(f"play {self.name!r}: roles {missing} are not assigned; the assignment names "
+                             f"{sorted(assignment)}")
         self._steps = list(self.build_steps(world, assignment))
         if not self._steps:
-            raise ValueError(f"play {self.name!r} built no steps")
+            raise StateError(f"play {self.name!r} built no steps; a play needs at least one")
         self._index = 0
         self._clock = _StepClock(world.time)
         self._status = PlayStatus.RUNNING

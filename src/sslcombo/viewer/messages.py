@@ -56,7 +56,7 @@ def parse_message(raw) -> dict:
 
 
 def _reject_constant(name: str):
-    raise ValueError(f"{name} is not allowed")
+    raise MessageError(f"{name} is not allowed")
 
 
 def validate_message(msg) -> dict:

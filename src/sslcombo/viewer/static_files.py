@@ -11,6 +11,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from importlib import resources
 
+from ..errors import ConfigError
+
 CONTENT_TYPES = {
     ".html": "text/html; charset=utf-8",
     ".js": "text/javascript; charset=utf-8",
@@ -37,7 +39,8 @@ def load_static() -> dict[str, StaticFile]:
         if entry.is_file() and suffix in CONTENT_TYPES:
             table[f"/static/{name}"] = StaticFile(entry.read_bytes(), CONTENT_TYPES[suffix])
     if "/static/index.html" not in table:
-        raise FileNotFoundError("the viewer's static/index.html is missing from the package")
+        raise ConfigError(f"the viewer's static/index.html is missing from the package (found {sorted(table)}); "
+                          f"reinstall sslcombo")
     table["/"] = table["/static/index.html"]
     return table
 

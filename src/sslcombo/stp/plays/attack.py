@@ -22,6 +22,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from ...errors import StateError
 from ...world.state import WorldState
 from .. import evaluation as ev
 from ..evaluation import POST_MARGIN
@@ -178,7 +179,7 @@ class OneTwoThreePlay(_Attack):
 
     def roles(self) -> tuple[Role, ...]:
         if self.b_spot is None:
-            raise ValueError("the 1-2-3 shoot has no vertex for B yet: call applicable() first")
+            raise StateError("the 1-2-3 shoot has no vertex for B yet: call applicable() first, or give b_spot")
         prof = self.ctx.profile
         return (Role("A", TimeTo(prof)), Role("B", TimeTo(prof, self.b_spot)), Role("C", TimeTo(prof, self.c_spot)))
 
