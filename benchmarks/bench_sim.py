@@ -68,8 +68,9 @@ def _controller(sim: Simulator, rng: np.random.Generator):
     teams = np.array([s.team == "blue" for s in sim.specs])
 
     def commands(obs_truth) -> list[RobotCommand]:
-        pos = sim._rq[:, :2]
-        th = sim._rq[:, 2]
+        poses = sim.robot_poses
+        pos = poses[:, :2]
+        th = poses[:, 2]
         ball = obs_truth.ball_pos
         d = np.hypot(*(pos - ball).T)
         target = way.copy()
@@ -153,7 +154,7 @@ def run_scene(field: str, profile: str, blue: int, yellow: int, seconds: float, 
         for e in obs.events:
             kicks += e.kind == "kick"
             touches += e.kind == "touch"
-            if e.kind in ("goal", "out") and not any(sim._ball_gap(0.0, 0.0, i) < 0.01 for i in range(sim.n)):
+            if e.kind in ("goal", "out") and not any(sim.ball_gap(0.0, 0.0, i) < 0.01 for i in range(sim.n)):
                 reset = (0.0, 0.0, float(rng.uniform(-2, 2)), float(rng.uniform(-2, 2)))
         if reset is not None:
             sim.place_ball(*reset)

@@ -92,10 +92,10 @@ def test_a_lost_command_keeps_the_kicker_armed_as_it_was():
     sim = sim_with(exact(), command_loss=0.5, seed=4)
     for _ in range(200):
         sim.step([RobotCommand("blue", 0, kick_speed=2.0, kick_mode=KickMode.ON_CONTACT)])
-        assert sim._armed[0]  # once received, only a received command disarms it
+        assert sim.commands_in_force.armed[0]  # once received, only a received command disarms it
     for _ in range(40):
         sim.step([RobotCommand("blue", 0)])
-    assert not sim._armed[0]
+    assert not sim.commands_in_force.armed[0]
 
 
 @pytest.mark.parametrize("delay", [0.02, 0.005])

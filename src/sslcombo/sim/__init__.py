@@ -6,7 +6,8 @@ docs/simulator.md.
 
 from .config import RobotSpec, SimConfig, robot_specs
 from .observation import EVENT_KINDS, Observation, RobotFeedback, RobotTruth, SimEvent, TruthState
-from .simulator import SimulationError, Simulator
+from .health import SimulationError
+from .simulator import Simulator
 
 __all__ = ["EVENT_KINDS", "Observation", "RobotFeedback", "RobotSpec", "RobotTruth", "SimConfig", "SimEvent",
            "SimulationError", "Simulator", "TruthState", "robot_specs"]

@@ -16,19 +16,21 @@ class Referee:
         self.field = field
         self.r = ball_radius
         self.status = "in"  #: "in", "goal" or "out"
+        # the lines, read once: ``check`` runs every step while the ball is outside them
+        self._hl, self._hw, self._half_goal = field.half_length, field.half_width, field.goal_width / 2
 
     def reset(self) -> None:
         self.status = "in"
 
     def check(self, x: float, y: float) -> tuple[str, dict] | None:
         """The event the ball at (x, y) [m] causes now, or None."""
-        f, r = self.field, self.r
-        hl, hw = f.half_length, f.half_width
+        r = self.r
+        hl, hw = self._hl, self._hw
         if self.status != "in":
             if abs(x) <= hl and abs(y) <= hw:
                 self.status = "in"
             return None
-        if abs(x) > hl + r and abs(y) < f.goal_width / 2:
+        if abs(x) > hl + r and abs(y) < self._half_goal:
             self.status = "goal"
             side = "+x" if x > 0 else "-x"
             return "goal", {"side": side, "scoring_team": "blue" if x > 0 else "yellow", "pos": [x, y]}
