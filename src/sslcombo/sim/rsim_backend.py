@@ -41,10 +41,10 @@ import numpy as np
 from ..errors import ConfigError, InputError, require_finite
 from ..frames import KickMode, RobotCommand
 from .config import RobotSpec, SimConfig
+from .health import SimulationError
 from .observation import Observation, RobotFeedback, RobotTruths, SimEvent, TruthState
 from .referee import Referee
 from .rsim_field import BALL_RADIUS, KICKER_HALF_WIDTH, KICKER_OFFSET, ROBOT_RADIUS, map_field
-from .simulator import SimulationError
 from .vision import Camera
 
 RSIM_DT = 0.002  #: [s] default rSim step
