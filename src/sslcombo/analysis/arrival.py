@@ -144,6 +144,10 @@ def paper_time(d, v, a):
     q = np.sqrt(vd * vd + 2.0 * a * L2 * L)  # = L * sqrt(v_r^2 + 2 a L)
     with np.errstate(divide="ignore", invalid="ignore"):
         t = np.where(vd >= 0, 2.0 * L2 / (vd + q), (q - vd) / (a * L))
+        if np.any((q == 0) & (L2 > 0)):  # L^3 underflowed (L below ~1e-103 m): the same in units of L
+            vr = vd / L
+            qr = np.sqrt(vr * vr + 2.0 * a * L)
+            t = np.where(q == 0, np.where(vr >= 0, 2.0 * L / (vr + qr), (qr - vr) / a), t)
     return np.where(L2 > 0, t, 0.0)
 
 
