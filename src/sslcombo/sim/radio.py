@@ -76,9 +76,55 @@ class Radio:
 
     def send(self, commands, step: int, rng: np.random.Generator) -> None:
         """Queue the commands given at physics step ``step`` (robots without one are told to stop);
-        which robots lose them is one uniform draw per robot."""
+        which robots lose them is one uniform draw per robot (one pass over the commands: this runs
+        every control step)."""
         n = self.n
-        motion, speed, armed, kick_now = self._packet(commands)
+        if not isinstance(commands, (list, tuple)):
+            commands = list(commands)
+        kick_now: list[int] = []
+        if commands:
+            n3, n4 = 3 * n, 4 * n
+            flat = [0.0] * (5 * n)  # one list, one array: motion (3 per robot), kick speeds, armed (1.0)
+            idx = []
+            index = self.index
+            kmax = self.max_kick
+            RC = RobotCommand
+            try:
+                for c in commands:
+                    if type(c) is not RC and not isinstance(c, RC):
+                        raise InputError(f"commands must be RobotCommand, got {type(c).__name__}")
+                    i = index[(c.team, c.robot_id)]
+                    idx.append(i)
+                    j = 3 * i
+                    flat[j] = c.forward
+                    flat[j + 1] = c.left
+                    flat[j + 2] = c.angular
+                    km = c.kick_mode
+                    if km is not _NONE:
+                        ks = c.kick_speed
+                        if ks > kmax[i]:
+                            warnings.warn(f"kick speed {ks:.2f} m/s for {c.team} {c.robot_id} exceeds the "
+                                          f"profile's max_kick_speed {kmax[i]:.2f} m/s; clamped", stacklevel=3)
+                            ks = kmax[i]
+                        flat[n3 + i] = ks
+                        if km is _IMMEDIATE:
+                            kick_now.append(i)
+                        else:
+                            flat[n4 + i] = 1.0
+            except KeyError:
+                c = commands[len(idx)]
+                raise InputError(f"unknown robot {c.team!r} {c.robot_id!r}; the simulator has "
+                                 f"{sorted(index)}") from None
+            if len(set(idx)) != len(idx):
+                i = next(i for i in idx if idx.count(i) > 1)
+                raise InputError(f"two commands for {self.keys[i][0]} {self.keys[i][1]} in one step; "
+                                 f"expected at most one")
+            a = np.array(flat, float)
+            motion, speed, armed = a[:n3].reshape(n, 3), a[n3:n4], a[n4:] != 0.0
+            if len(kick_now) > 1:
+                kick_now.sort()  # by robot index, as the kicks draw their errors from the generator
+        else:
+            motion, speed, armed = np.zeros((n, 3)), np.zeros(n), np.zeros(n, dtype=bool)
         lost = None
         if self.loss > 0.0 and n:
             lost = rng.random(n) < self.loss
@@ -90,54 +136,6 @@ class Radio:
         self.sent += n
         # tuple.__new__: the record without the NamedTuple's Python-level __new__ (one per step)
         self.queue.append(_new(RadioPacket, (step + self.delay_steps, motion, speed, armed, kick_now, lost)))
-
-    def _packet(self, commands) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[int]]:
-        """(motion (n, 3), kick speed (n,), armed (n,), robots to kick now) of the step's commands."""
-        n = self.n
-        if not isinstance(commands, (list, tuple)):
-            commands = list(commands)
-        kick_now: list[int] = []
-        if not commands:
-            return np.zeros((n, 3)), np.zeros(n), np.zeros(n, dtype=bool), kick_now
-        n3, n4 = 3 * n, 4 * n
-        flat = [0.0] * (5 * n)  # one list, one array: motion (3 per robot), kick speeds, armed (1.0)
-        idx = []
-        index = self.index
-        kmax = self.max_kick
-        RC = RobotCommand
-        try:
-            for c in commands:
-                if type(c) is not RC and not isinstance(c, RC):
-                    raise InputError(f"commands must be RobotCommand, got {type(c).__name__}")
-                i = index[(c.team, c.robot_id)]
-                idx.append(i)
-                j = 3 * i
-                flat[j] = c.forward
-                flat[j + 1] = c.left
-                flat[j + 2] = c.angular
-                km = c.kick_mode
-                if km is not _NONE:
-                    ks = c.kick_speed
-                    if ks > kmax[i]:
-                        warnings.warn(f"kick speed {ks:.2f} m/s for {c.team} {c.robot_id} exceeds the profile's "
-                                      f"max_kick_speed {kmax[i]:.2f} m/s; clamped", stacklevel=4)
-                        ks = kmax[i]
-                    flat[n3 + i] = ks
-                    if km is _IMMEDIATE:
-                        kick_now.append(i)
-                    else:
-                        flat[n4 + i] = 1.0
-        except KeyError:
-            c = commands[len(idx)]
-            raise InputError(f"unknown robot {c.team!r} {c.robot_id!r}; the simulator has {sorted(index)}") from None
-        if len(set(idx)) != len(idx):
-            i = next(i for i in idx if idx.count(i) > 1)
-            raise InputError(f"two commands for {self.keys[i][0]} {self.keys[i][1]} in one step; "
-                             f"expected at most one")
-        a = np.array(flat, float)
-        if len(kick_now) > 1:
-            kick_now.sort()  # by robot index, as the kicks draw their errors from the generator
-        return a[:n3].reshape(n, 3), a[n3:n4], a[n4:] != 0.0, kick_now
 
     def receive(self, packet: RadioPacket, held: CommandsInForce) -> tuple[CommandsInForce, list[int]]:
         """The commands in force once ``packet`` arrives, and the robots told to kick now (IMMEDIATE).

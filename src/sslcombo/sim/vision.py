@@ -112,14 +112,14 @@ class Camera:
                                    float(ball_pos[1] + p.ball_sigma * noise[1])),)
         rows = noisy_poses(q, noise, self._sigma).tolist()
         ids = self._ids
-        blue, yellow = self._blue, self._yellow
-        if p.robot_miss > 0:
-            seen = (u[2:] >= p.robot_miss).tolist()
-            blue = [k for k in blue if seen[k]]
-            yellow = [k for k in yellow if seen[k]]
-        frame = VisionFrame(number, t, t + p.delay, 0, balls,
-                            tuple([RobotDetection(ids[k][1], *rows[k]) for k in blue]),
-                            tuple([RobotDetection(ids[k][1], *rows[k]) for k in yellow]))
+        seen = (u[2:] >= p.robot_miss).tolist() if p.robot_miss > 0 else None
+        teams = ([], [])
+        for team, rows_of in zip(teams, (self._blue, self._yellow)):  # plain loops: no comprehension frames
+            for k in rows_of:
+                if seen is None or seen[k]:
+                    r = rows[k]
+                    team.append(RobotDetection(ids[k][1], r[0], r[1], r[2]))
+        frame = VisionFrame(number, t, t + p.delay, 0, balls, tuple(teams[0]), tuple(teams[1]))
         self._pending.append((step + self._delay_steps, frame))
 
     def has_due(self, step: int) -> bool:
