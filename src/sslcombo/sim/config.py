@@ -9,6 +9,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field as dc_field
 
+import numpy as np
+
 from ..errors import ConfigError
 from ..frames import TEAMS
 from ..geometry.field import Field, load_field
@@ -135,3 +137,21 @@ def robot_specs(profile: str | RobotProfile, blue: int = 0, yellow: int = 0) -> 
     """``blue`` blue robots (ids 0..) and ``yellow`` yellow robots of one profile (a name or a profile)."""
     prof = load_robot_profile(profile) if isinstance(profile, str) else profile
     return [RobotSpec("blue", i, prof) for i in range(blue)] + [RobotSpec("yellow", i, prof) for i in range(yellow)]
+
+
+def engine_inputs(config: SimConfig, robots, rng) -> tuple[RobotSpec, ...]:
+    """The robots of an engine (``Simulator``, ``RsimEngine``) built from ``config``, ``robots`` and
+    ``rng``, checked: a SimConfig, RobotSpecs with no (team, robot_id) twice, a numpy Generator."""
+    if not isinstance(config, SimConfig):
+        raise ConfigError(f"config must be a SimConfig, got {type(config).__name__}")
+    if not isinstance(rng, np.random.Generator):
+        raise ConfigError(f"rng must be a numpy.random.Generator, got {type(rng).__name__}")
+    specs = tuple(robots)
+    for s in specs:
+        if not isinstance(s, RobotSpec):
+            raise ConfigError(f"robots must be RobotSpec, got {type(s).__name__}")
+    keys = [s.key for s in specs]
+    dup = sorted({k for k in keys if keys.count(k) > 1})
+    if dup:
+        raise ConfigError(f"duplicate robots {dup}; each (team, robot_id) must appear once")
+    return specs

@@ -40,7 +40,7 @@ import numpy as np
 
 from ..errors import ConfigError, InputError, require_finite
 from ..frames import KickMode, RobotCommand
-from .config import RobotSpec, SimConfig
+from .config import RobotSpec, SimConfig, engine_inputs
 from .health import SimulationError
 from .observation import Observation, RobotFeedback, RobotTruths, SimEvent, TruthState
 from .referee import Referee
@@ -68,18 +68,7 @@ class RsimEngine:
 
     def __init__(self, config: SimConfig, robots: Sequence[RobotSpec], rng: np.random.Generator, *,
                  physics_dt: float = RSIM_DT) -> None:
-        if not isinstance(config, SimConfig):
-            raise ConfigError(f"config must be a SimConfig, got {type(config).__name__}")
-        if not isinstance(rng, np.random.Generator):
-            raise ConfigError(f"rng must be a numpy.random.Generator, got {type(rng).__name__}")
-        specs = list(robots)
-        for s in specs:
-            if not isinstance(s, RobotSpec):
-                raise ConfigError(f"robots must be RobotSpec, got {type(s).__name__}")
-        keys = [s.key for s in specs]
-        dup = sorted({k for k in keys if keys.count(k) > 1})
-        if dup:
-            raise ConfigError(f"duplicate robots {dup}; each (team, robot_id) must appear once")
+        specs = list(engine_inputs(config, robots, rng))
         step_ms = physics_dt * 1000.0
         if not (isinstance(physics_dt, (int, float)) and math.isfinite(step_ms) and step_ms >= 1.0 - 1e-9
                 and abs(step_ms - round(step_ms)) < 1e-6):

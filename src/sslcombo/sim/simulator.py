@@ -27,9 +27,9 @@ from typing import Mapping, Sequence
 import mujoco
 import numpy as np
 
-from ..errors import ConfigError, InputError, require_finite
+from ..errors import InputError, require_finite
 from ..frames import KickMode, RobotCommand
-from .config import RobotSpec, SimConfig
+from .config import RobotSpec, SimConfig, engine_inputs
 from .contact_scan import free_steps, touch_scan, watched
 from .drive import Drive
 from .events import BallEvents
@@ -48,27 +48,11 @@ GAP_SLACK = 0.002  #: [m] added to the touch tolerance in the same bound
 NEVER = NO_KICK_DUE  #: a physics step that never comes (no packet on its way)
 
 
-def _checked_specs(config: SimConfig, robots: Sequence[RobotSpec], rng: np.random.Generator) -> tuple[RobotSpec, ...]:
-    if not isinstance(config, SimConfig):
-        raise ConfigError(f"config must be a SimConfig, got {type(config).__name__}")
-    if not isinstance(rng, np.random.Generator):
-        raise ConfigError(f"rng must be a numpy.random.Generator, got {type(rng).__name__}")
-    specs = tuple(robots)
-    for s in specs:
-        if not isinstance(s, RobotSpec):
-            raise ConfigError(f"robots must be RobotSpec, got {type(s).__name__}")
-    keys = [s.key for s in specs]
-    dup = sorted({k for k in keys if keys.count(k) > 1})
-    if dup:
-        raise ConfigError(f"duplicate robots {dup}; each (team, robot_id) must appear once")
-    return specs
-
-
 class Simulator:
     """A Small Size League field with robots and a ball, stepped in lockstep."""
 
     def __init__(self, config: SimConfig, robots: Sequence[RobotSpec], rng: np.random.Generator) -> None:
-        specs = _checked_specs(config, robots, rng)
+        specs = engine_inputs(config, robots, rng)
         self.config = config
         self.field = config.field
         self.specs: tuple[RobotSpec, ...] = specs
