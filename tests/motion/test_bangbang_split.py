@@ -85,7 +85,10 @@ def test_axis_time_rises_with_smaller_share_except_in_its_dip(s, v0, vmax, acc, 
         # in the dip's region (z >= z_m) the axis never beats braking exactly onto its target
         assert np.all(T[z >= zm] >= bound * (1 - 1e-9))
         zz = zs * (1 - 1e-12)  # and gets there at z* (checked for shares down to 1e-9)
-        assert zs > 1e9 or time_1d(s, v0, vmax / zz, acc / zz, brake / zz) == pytest.approx(bound, rel=1e-9)
+        # to rounding: the axis's limits are ~1/z* of the inputs, so the time carries ~eps * z* of
+        # relative error (hypothesis found 1e-8 at z* = 2e8: s=1, v0=1e-4, vmax=acc=brake=1)
+        rel = max(1e-9, 8 * np.finfo(float).eps * zs)
+        assert zs > 1e9 or time_1d(s, v0, vmax / zz, acc / zz, brake / zz) == pytest.approx(bound, rel=rel)
     if falls.any():
         assert bound < math.inf, "the time falls outside any dip"
         lo, hi = z[:-1][falls].min(), z[1:][falls].max()
