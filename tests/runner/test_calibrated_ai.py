@@ -10,7 +10,7 @@ from sslcombo.errors import ConfigError
 from sslcombo.kick_model import RedirectModel
 from sslcombo.runner.episode import build, run_episode
 from sslcombo.scenario import load_scenario
-from sslcombo.world.ball_model import TwoPhaseBall
+from sslcombo.world.ball_model import TwoPhaseBall, load_ball
 
 KICK_GAIN = {0: 0.83, 1: 0.91, 2: 1.07}
 
@@ -48,6 +48,7 @@ def test_the_ai_is_built_from_the_calibration(cal_file, aim, expected):
         a = st.team.actuation.robots[i]
         assert a.kick_gain == KICK_GAIN[i] and a.drive_gain == 0.95
     assert st.sim.config.ball is st.plant.ball  # the engine still runs on the hidden plant
+    assert st.opponents.ctx.ball == load_ball()  # the opponents' AI keeps its own, nominal models
 
 
 def test_the_kicks_sent_are_the_wanted_launches_over_the_kicker_gain(cal_file):

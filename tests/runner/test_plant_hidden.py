@@ -8,8 +8,6 @@ Drawn numbers are 53-bit uniforms: an AI object holding an equal float got it fr
 The walk must also find the nominal figures the AI does hold, so it cannot pass by seeing nothing.
 """
 
-import dataclasses
-
 import numpy as np
 import pytest
 
@@ -123,4 +121,4 @@ def test_the_exact_plant_is_the_nominal_models_and_episodes_record_their_plant()
     assert ex.sim.config.ball == load_ball() and ex.sim.config.redirect == RedirectModel()
     varied = run_episode(s.with_(plant="varied", timeout=0.5), 5, plant_seed=99)
     assert varied.metrics["plant"]["seed"] == 99
-    assert varied.metrics["plant"] == dataclasses.replace(build(s.with_(plant="varied"), 1, 99).plant).to_dict()
+    assert varied.metrics["plant"] == build(s.with_(plant="varied"), 1, 99).plant.to_dict()

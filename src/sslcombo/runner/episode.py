@@ -101,6 +101,23 @@ def scenario_calibration(s: Scenario, plant_seed: int):
     return load_calibration(s.calibration)
 
 
+def our_beliefs(cal, ball, ours, vision, our_ids, redirect_aim: str = "spin"):
+    """(ball, redirect law, robot response(s), actuation) of our AI: the nominal ``ball``, law and
+    response of ``ours`` with ``vision``'s radio; or, with a calibration ``cal``, what it measured
+    for the robots ``our_ids``, aiming with its settled or its spin law (``redirect_aim``). The
+    opponents keep the nominal models: our calibration is ours."""
+    if cal is None:
+        return ball, RedirectModel(), RobotResponse.of(ours, vision, period=CONTROL_DT), None
+    redirect = cal.redirect.model if redirect_aim == "settled" else cal.redirect.immediate
+    if redirect.spin_kept < SPIN_FLOOR:  # within the fit's noise on plants that reset the spin
+        redirect = replace(redirect, spin_kept=0.0)
+    response = {i: cal.response_of("blue", i).response(ours, CONTROL_DT) for i in our_ids}
+    actuation = Actuation({i: RobotActuation(cal.kicker_of("blue", i).gain, cal.kicker_of("blue", i).offset,
+                                             cal.response_of("blue", i).gain) for i in our_ids},
+                          max_kick_speed=ours.max_kick_speed, max_speed=ours.max_speed)
+    return cal.ball.model, redirect, response, actuation
+
+
 def build(s: Scenario, seed: int, plant_seed: int | None = None) -> EpisodeSetup:
     """The engine on its plant, both teams' world models and AIs, and the start poses.
 
@@ -113,35 +130,25 @@ def build(s: Scenario, seed: int, plant_seed: int | None = None) -> EpisodeSetup
     root = np.random.default_rng(int(seed))
     sim_rng, jitter_rng = root.spawn(2)
     fld = s.field
-    # What the AI believes: the nominal models, as a team knows them before it measures anything,
-    # or what it measured on this plant's test bed (a calibration: vision only, never the plant).
-    ball = load_ball()
+    plant_seed = int(seed) if plant_seed is None else plant_seed
+    # What the AIs believe: the nominal models, as a team knows them before it measures anything;
+    # our AI may have measured this plant's test bed instead (a calibration: vision only).
+    nominal_ball = load_ball()
     ours = load_robot_profile(s.profile).limited(s.speed_limit)
     theirs = load_robot_profile(s.opponent_profile)
-    redirect = RedirectModel()
     vision = load_vision_profile(s.vision)
-    our_ids = [ROLE_IDS[r] for r in sorted(s.attackers)]
-    response = RobotResponse.of(ours, vision, period=CONTROL_DT)
-    actuation = None
-    cal = scenario_calibration(s, int(seed) if plant_seed is None else plant_seed)
-    if cal is not None:
-        ball, redirect = cal.ball.model, (cal.redirect.model if s.redirect_aim == "settled" else cal.redirect.immediate)
-        if redirect.spin_kept < SPIN_FLOOR:  # within the fit's noise on plants that reset the spin
-            redirect = replace(redirect, spin_kept=0.0)
-        response = {i: cal.response_of("blue", i).response(ours, CONTROL_DT) for i in our_ids}
-        actuation = Actuation({i: RobotActuation(cal.kicker_of("blue", i).gain, cal.kicker_of("blue", i).offset,
-                                                 cal.response_of("blue", i).gain) for i in our_ids},
-                              max_kick_speed=ours.max_kick_speed, max_speed=ours.max_speed)
+    ball, redirect, response, actuation = our_beliefs(scenario_calibration(s, plant_seed), nominal_ball, ours, vision,
+                                                      [ROLE_IDS[r] for r in sorted(s.attackers)], s.redirect_aim)
     # What the simulator is: a plant drawn around the same nominal figures, from fresh copies.
     nominal = [RobotSpec("blue", ROLE_IDS[r], load_robot_profile(s.profile).limited(s.speed_limit))
                for r in sorted(s.attackers)]
     nominal += [RobotSpec("yellow", i, load_robot_profile(s.opponent_profile)) for i in range(len(s.opponents))]
-    plant = draw_plant(load_plant_profile(s.plant), int(seed) if plant_seed is None else plant_seed,
-                       ball=load_ball(), vision=load_vision_profile(s.vision), robots=nominal)
+    plant = draw_plant(load_plant_profile(s.plant), plant_seed, ball=load_ball(), vision=load_vision_profile(s.vision),
+                       robots=nominal)
     cfg = SimConfig(field=fld, vision=plant.vision, ball=plant.ball, physics_dt=PHYSICS_DT,
                     control_dt=CONTROL_DT, redirect=plant.redirect, kick_keeps_spin=plant.kick_keeps_spin)
     sim = make_engine(s.engine, cfg, plant.specs(), sim_rng)
-    poses = start_poses(s, jitter_rng, ours, ball)
+    poses = start_poses(s, jitter_rng, ours, nominal_ball)
     arrangement = {("blue", ROLE_IDS[r]): (p.x, p.y, p.theta) for r, p in poses.attackers.items()}
     arrangement.update({("yellow", i): (p.x, p.y, p.theta) for i, p in enumerate(poses.opponents)})
     sim.arrange(arrangement, ball=poses.ball)
@@ -151,10 +158,10 @@ def build(s: Scenario, seed: int, plant_seed: int | None = None) -> EpisodeSetup
     roles = {r: ROLE_IDS[r] for r in s.attackers}
     team = TeamAI(fld, ours, ball, team="blue", params=play_params(s), roles=roles, redirect=redirect, dt=CONTROL_DT,
                   actuation=actuation)
-    opponents = OpponentTeam(fld, theirs, ball, [o.kind for o in s.opponents],
+    opponents = OpponentTeam(fld, theirs, nominal_ball, [o.kind for o in s.opponents],
                              [(p.x, p.y) for p in poses.opponents], team="yellow", world_attacks_positive_x=False,
                              dt=CONTROL_DT)
-    yellow_wm = (WorldModel(fld, ball, our_team="yellow", attack_positive_x=False,
+    yellow_wm = (WorldModel(fld, nominal_ball, our_team="yellow", attack_positive_x=False,
                             response=RobotResponse.of(theirs, vision, period=CONTROL_DT))
                  if opponents.needs_world else None)
     return EpisodeSetup(sim, blue_wm, team, yellow_wm, opponents, poses, ours, plant)
