@@ -30,6 +30,9 @@ OPPONENT_KINDS = ("stationary-goalie", "active-goalie", "interceptor", "stationa
 ATTACKER_ROLES = ("A", "B", "C")
 ENGINES = ("mujoco", "rsim")  #: physics engines an episode can run on
 REDIRECT_AIMS = ("settled", "spin")  #: how a calibrated AI aims a kick on a moving ball
+#: most trials one run may ask for: a million episodes are days of CPU time on a workstation
+#: (about 0.1-0.5 s each on one core); more is a typo, refused before anything is built
+MAX_TRIALS = 1_000_000
 
 
 @dataclass(frozen=True, slots=True)
@@ -171,8 +174,8 @@ def validate(s: Scenario) -> None:
     missing = [r for r in ATTACKER_ROLES if r not in s.attackers]
     if missing:
         raise ConfigError(f"scenario {s.name!r}: missing attacker roles {missing}; the plays need A, B and C")
-    if s.trials < 1:
-        raise ConfigError(f"scenario {s.name!r}: trials must be >= 1, got {s.trials!r}")
+    if not 1 <= s.trials <= MAX_TRIALS:
+        raise ConfigError(f"scenario {s.name!r}: trials must be in [1, {MAX_TRIALS}], got {s.trials!r}")
     if s.seed < 0:
         raise ConfigError(f"scenario {s.name!r}: seed must be >= 0, got {s.seed!r}")
     for o in s.opponents:

@@ -135,4 +135,8 @@ def load_scene(name: str) -> Scene:
         return builtin_scene(name)
     from ..scenario import load_scenario
 
-    return scenario_scene(load_scenario(name))
+    try:
+        scenario = load_scenario(name)
+    except ConfigError as exc:
+        raise ConfigError(f"{exc}; the figures' own arrangements are {list(BUILTIN)}") from None
+    return scenario_scene(scenario)

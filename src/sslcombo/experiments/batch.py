@@ -118,3 +118,16 @@ def write_results(sets: list[TrialSet], out: str | Path, stem: str, *, workers: 
     write_json(doc, out / f"{stem}.json")
     write_atomic(out / f"{stem}.md", markdown(doc, title))
     return doc
+
+
+def files_written(doc: dict, out: str | Path, stem: str) -> list[Path]:
+    """Every file ``write_results`` wrote for ``doc``: the JSON, the Markdown and the trajectory plots."""
+    out = Path(out)
+    return [out / f"{stem}.json", out / f"{stem}.md",
+            *(out / e["trajectories"] for e in doc["experiments"] if e.get("trajectories"))]
+
+
+def wrote_text(paths) -> str:
+    """``wrote a, b and c`` for a summary line."""
+    names = [str(p) for p in paths]
+    return "wrote " + (", ".join(names[:-1]) + " and " + names[-1] if len(names) > 1 else "".join(names))

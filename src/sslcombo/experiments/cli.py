@@ -13,14 +13,14 @@ from pathlib import Path
 import click
 
 from ..errors import SslComboError
-from ..scenario import ENGINES
+from ..scenario import ENGINES, MAX_TRIALS
 from .backends import BACKENDS
 
 
 def _common(default_trials: int | None, trials_help: str):
     def deco(f):
         opts = [
-            click.option("--trials", type=click.IntRange(min=1), default=default_trials, show_default=True,
+            click.option("--trials", type=click.IntRange(min=1, max=MAX_TRIALS), default=default_trials, show_default=True,
                          help=trials_help),
             click.option("--workers", type=click.IntRange(min=1), default=None,
                          help="Parallel workers [default: all cores]."),
@@ -112,14 +112,14 @@ def reproduce(trials, workers, backend, scheduler, seed, fresh, record, progress
     Writes OUT/table1.json, OUT/table1.md and OUT/experiment-N-trajectories.png; the trials
     are journaled under OUT/runs/ (an interrupted run resumes).
     """
+    from .batch import files_written, wrote_text
     from .table1 import reproduce as run
 
     opts = _options(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine,
                     calibration)
     con = _console()
     doc = run(out, opts, console=con)
-    con.print(f"wrote {Path(out) / 'table1.json'}, {Path(out) / 'table1.md'} and "
-              f"{sum(1 for e in doc['experiments'] if e.get('trajectories'))} trajectory plot(s) in {out}/")
+    con.print(wrote_text(files_written(doc, out, "table1")), highlight=False)
     _fail_on_errors(doc)
 
 
@@ -137,7 +137,7 @@ def run(scenario_file, trials, workers, backend, scheduler, seed, fresh, record,
     plot; the trials are journaled under OUT/runs/ (an interrupted run resumes).
     """
     from ..scenario import load_scenario
-    from .batch import run_many, write_results
+    from .batch import files_written, run_many, write_results, wrote_text
     from .results import print_table
 
     s = load_scenario(scenario_file)
@@ -147,7 +147,7 @@ def run(scenario_file, trials, workers, backend, scheduler, seed, fresh, record,
     doc = write_results(sets, out, "result", workers=w, backend=b, title=f"Success rate: {s.name}")
     con = _console()
     print_table(doc, con, title=f"{s.name}")
-    con.print(f"wrote {Path(out) / 'result.json'} and {Path(out) / 'result.md'}")
+    con.print(wrote_text(files_written(doc, out, "result")), highlight=False)
     _fail_on_errors(doc)
 
 
@@ -187,7 +187,7 @@ _study_command("all", 100, "Every study.")
 
 @study.command(name="engines")
 @_common(400, "Trials per experiment on each MuJoCo test bed (drawn plants: trial i on plant i % --plants).")
-@click.option("--rsim-trials", type=click.IntRange(min=1), default=100, show_default=True,
+@click.option("--rsim-trials", type=click.IntRange(min=1, max=MAX_TRIALS), default=100, show_default=True,
               help="Trials per experiment on rSim (slower than our simulator).")
 @click.option("--beds", default=None, metavar="LIST",
               help="Comma-separated test beds to run [default: all of: mujoco exact, mujoco varied, "

@@ -14,9 +14,10 @@ from pathlib import Path
 
 from ..errors import ConfigError
 from ..runner.outcome import FAILURE_CLASSES
-from ..scenario import Scenario
+from ..scenario import MAX_TRIALS, Scenario
 from .backends import Backend, make_backend
 from .journal import Journal
+from .progress import TrialProgress
 from .stats import rate
 from .trials import EXTRA_CLASSES, TrialTask, run_trial, trial_plant, trial_seed
 
@@ -91,13 +92,14 @@ def run_trials(scenario: Scenario, out_dir: str | Path, *, trials: int | None = 
     """Run ``trials`` (default: the scenario's) trials of ``scenario``; journal them in ``out_dir``.
 
     ``record``: trials 0..record-1 are run with a recording, saved in ``out_dir/recordings``.
-    ``fresh``: discard an existing journal. ``progress``: show a progress bar (rich).
+    ``fresh``: discard an existing journal. ``progress``: show the progress (a bar on a terminal, else plain lines).
     ``stop_after``: stop (as if interrupted) once that many new trials have finished; for tests.
     A ``backend`` object is used as given (and not closed); a name makes one and closes it.
     """
     n = scenario.trials if trials is None else trials
-    if isinstance(n, bool) or not isinstance(n, int) or n < 1:
-        raise ConfigError(f"trials must be an integer >= 1, got {n!r}")
+    if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= MAX_TRIALS:
+        raise ConfigError(f"trials must be an integer in [1, {MAX_TRIALS}] (sslcombo.scenario.MAX_TRIALS), "
+                          f"got {n!r}")
     if isinstance(record, bool) or not isinstance(record, int) or record < 0:
         raise ConfigError(f"record must be an integer >= 0, got {record!r}")
     out_dir = Path(out_dir)
@@ -119,15 +121,10 @@ def run_trials(scenario: Scenario, out_dir: str | Path, *, trials: int | None = 
     complete = True
     bar = None
     try:
-        if progress and tasks:
-            from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
-
-            bar = Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
-                           TextColumn("[dim]{task.fields[ok]} goals"), TimeRemainingColumn(), transient=False)
-            bar.start()
         goals = sum(1 for i, r in journal.done.items() if i < n and r.get("cls") == "success")
-        if bar is not None:
-            bar_task = bar.add_task(label or scenario.name, total=n, completed=resumed, ok=goals)
+        new = sum(1 for i in todo if i not in journal.done)
+        if progress and new:
+            bar = TrialProgress(label or scenario.name, n, done=resumed, goals=goals, todo=new, workers=be.workers)
         finished = 0
         results = be.imap_unordered(run_trial, tasks)
         try:
@@ -142,9 +139,8 @@ def run_trials(scenario: Scenario, out_dir: str | Path, *, trials: int | None = 
                 else:
                     journal.append(rec)
                 finished += 1
-                goals += rec["cls"] == "success"
                 if bar is not None:
-                    bar.update(bar_task, advance=1, ok=goals)
+                    bar.advance(rec["cls"] == "success")
                 if stop_after is not None and finished >= stop_after and finished < len(tasks):
                     complete = False
                     break
@@ -154,7 +150,7 @@ def run_trials(scenario: Scenario, out_dir: str | Path, *, trials: int | None = 
                 close()
     finally:
         if bar is not None:
-            bar.stop()
+            bar.close()
         journal.close()
         if own:
             be.close()

@@ -1,7 +1,8 @@
 """Result files of a Monte Carlo run: the JSON document, its Markdown table, the console table.
 
 The JSON document (``format: sslcombo-results``) has top-level metadata (sslcombo version,
-command, date, workers, backend) and a list ``experiments``; each entry has ``name``,
+command, date, workers, backend, ``versions`` of Python and the packages the physics and the
+figures depend on) and a list ``experiments``; each entry has ``name``,
 ``paper: {success, trials, rate, ci95}`` (null when the scenario has no paper figures),
 ``measured: {success, trials, rate, ci95: [low, high]}``, ``failures`` (counts by class),
 ``failure_rates``, ``scenario`` (the file used), ``seed``, the full scenario ``config`` and
@@ -87,13 +88,31 @@ def entry(ts: TrialSet, *, root: Path | None = None) -> dict:
     return e
 
 
+#: the packages whose versions every result file records (MuJoCo's physics changes between releases)
+VERSIONED = ("mujoco", "mujoco-core", "numpy", "scipy", "matplotlib", "protobuf", "click", "rich", "websockets", "rc-robosim")
+
+
+def versions() -> dict:
+    """``{"python": ..., package: version}`` of the packages in VERSIONED that are installed."""
+    import platform
+    from importlib.metadata import PackageNotFoundError, version
+
+    out = {"python": platform.python_version()}
+    for name in VERSIONED:
+        try:
+            out[name] = version(name)
+        except PackageNotFoundError:
+            continue
+    return out
+
+
 def document(entries: list[dict], *, workers: int, backend: str, command: str | None = None, **extra) -> dict:
     """The whole result document."""
     return {
         "format": FORMAT, "version": VERSION, "sslcombo": __version__,
         "command": command if command is not None else " ".join(["sslcombo", *sys.argv[1:]]),
         "date": datetime.now(timezone.utc).isoformat(timespec="seconds"),
-        "workers": workers, "backend": backend, **extra,
+        "workers": workers, "backend": backend, "versions": versions(), **extra,
         "experiments": entries,
     }
 
@@ -165,6 +184,13 @@ def markdown(doc: dict, title: str = "Success rate of the 1-2-3 shoot (Table 1)"
     return "\n".join(lines)
 
 
+#: printed under the console table: what its short column names mean (runner/outcome.py's classes)
+TABLE_LEGEND = ("Paper, Ours: goals/trials and %; 95% CI: Wilson score interval of ours. Failures (trials): "
+                "miss = missed redirect (the ball never got to the shooter C), int = intercepted (an opponent "
+                "touched it before the shot), saved (an opponent touched the shot), wide (the shot left the "
+                "field or stopped outside the goal), t/o = timeout (the time limit came first).")
+
+
 def print_table(doc: dict, console=None, title: str = "Table 1: success rate of the 1-2-3 shoot") -> None:
     """Print the result table to the console (rich), compact enough for 80 columns."""
     from rich import box
@@ -182,6 +208,7 @@ def print_table(doc: dict, console=None, title: str = "Table 1: success rate of 
                   f"{m['success']}/{m['trials']} {_pct(m['rate'])}%" + ("" if e.get("complete", True) else "*"),
                   _ci(m["ci95"]), *(str(f.get(c, 0)) for c in FAILURE_CLASSES))
     console.print(t)
+    console.print(TABLE_LEGEND, highlight=False)
     if not all(e.get("complete", True) for e in doc["experiments"]):
         console.print("* partial: not every trial asked for has finished")
     extra = [f"{e['name']}: " + ", ".join(f"{c} {n}" for c, n in e["failures"].items() if c not in FAILURE_CLASSES and n)

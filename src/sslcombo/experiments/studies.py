@@ -25,7 +25,7 @@ from .arrangement import geometry, place_a, with_defence
 from .backends import make_backend
 from .batch import RunOptions, run_many
 from .figures import plot_grouped_rates, plot_sweep
-from .results import document, entry, paper_figures, write_atomic, write_json
+from .results import document, entry, paper_figures, versions, write_atomic, write_json
 from .table1 import EXPERIMENTS
 
 STUDY_DIR = "study"
@@ -108,7 +108,8 @@ def _sweep(out: Path, opts: RunOptions, variants: dict, key: str, xlabel: str, t
     d.mkdir(parents=True, exist_ok=True)
     plot_sweep(series, xlabel, d / f"{key}.png", title=title, paper=paper_marks)
     doc = {"format": "sslcombo-study", "version": 1, "sslcombo": __version__, "study": key,
-           "command": document([], workers=workers, backend=bname)["command"], "workers": workers,
+           "command": document([], workers=workers, backend=bname)["command"], "versions": versions(),
+           "workers": workers,
            "backend": bname, "x": xlabel, "points": points}
     write_json(doc, d / f"{key}.json")
     return doc

@@ -33,6 +33,14 @@ def episode(scenario: str | None, seed: int | None, out: str | None, replay_path
         if replay_path is not None:
             from .replay import replay
 
+            ignored = [f"SCENARIO {scenario!r}" if scenario is not None else None,
+                       *(f"--{n}" for n, v in (("seed", seed), ("out", out), ("plant", plant),
+                                               ("plant-seed", plant_seed), ("engine", engine)) if v is not None)]
+            ignored = [x for x in ignored if x]
+            if ignored:
+                raise click.UsageError(f"--replay re-runs the recording's own scenario, seed and plant; "
+                                       f"it cannot take {', '.join(ignored)} as well (drop them, or drop --replay)")
+
             result, check = replay(replay_path)
             click.echo(f"replay of {replay_path}: {check.detail} ({check.frames} frames)")
             if not check.identical:

@@ -9,6 +9,7 @@ replay must give the same recording, frame by frame (compared as JSON, as it is 
 from __future__ import annotations
 
 import json
+import math
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -40,6 +41,28 @@ class ReplayCheck:
     detail: str  #: what differs, for a person
 
 
+def _non_finite(x, where: str) -> tuple[str, float] | None:
+    """(where, value) of the first NaN or infinity in ``x`` (where: ``frames[5].ball.x``), or None."""
+    if isinstance(x, float) and not math.isfinite(x):
+        return where, x
+    items = x.items() if isinstance(x, dict) else enumerate(x) if isinstance(x, list) else ()
+    for k, v in items:
+        found = _non_finite(v, f"{where}.{k}" if isinstance(k, str) else f"{where}[{k}]")
+        if found:
+            return found
+    return None
+
+
+def check_finite(doc: dict) -> dict:
+    """``doc`` if every number in it is finite, else RecordingError naming the first bad value."""
+    for key in ("meta", "field", "frames", "events"):
+        found = _non_finite(doc.get(key), key)
+        if found is not None:
+            raise rec.RecordingError(f"{found[0]} is {found[1]!r}: a recording holds only finite numbers "
+                                     f"(this one was not written by sslcombo, or was edited)")
+    return doc
+
+
 def _canon(x) -> str:
     return json.dumps(x, separators=(",", ":"), sort_keys=True, allow_nan=False)
 
@@ -66,7 +89,7 @@ def compare(a: dict, b: dict) -> ReplayCheck:
 def replay(doc_or_path: dict | str | Path):
     """Re-run a recording's scenario and seed; returns ``(EpisodeResult, ReplayCheck)``."""
     doc = rec.load(doc_or_path) if isinstance(doc_or_path, (str, Path)) else rec.validate(doc_or_path)
-    doc = json.loads(_canon(doc))  # compare what would be stored
+    doc = json.loads(_canon(check_finite(doc)))  # compare what would be stored
     meta = doc["meta"]
     seed = meta.get("seed")
     if isinstance(seed, bool) or not isinstance(seed, int):
