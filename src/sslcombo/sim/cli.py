@@ -71,6 +71,40 @@ def run_pass(distance: float = 2.0, speed: float = 3.0, receive: str = "kick-bac
             "time": sim.time, "receive": receive}
 
 
+def _value_text(v) -> str:
+    if isinstance(v, bool) or not isinstance(v, (int, float, list, tuple)):
+        return str(v).replace("_", " ")
+    if isinstance(v, (list, tuple)):
+        return "(" + ", ".join(_value_text(x) for x in v) + ")"
+    return f"{v:.3f}" if isinstance(v, float) else str(v)
+
+
+def detail_text(detail: dict) -> str:
+    """An event's detail for people: rounded, with units (``kick at 2.02 m/s (commanded 2.00) ...``)."""
+    parts = []
+    order = ("mode", "speed", "commanded_speed", "direction", "pos")
+    for k, v in sorted(detail.items(), key=lambda kv: order.index(kv[0]) if kv[0] in order else len(order)):
+        if k in ("v_in", "v_out", "ball_vel"):
+            continue  # the speeds are shown as numbers already
+        if k == "speed":
+            parts.append(f"at {v:.2f} m/s")
+        elif k == "commanded_speed":
+            parts.append(f"(commanded {v:.2f} m/s)")
+        elif k == "direction":
+            parts.append(f"towards {math.degrees(v):.1f} deg")
+        elif k == "pos":
+            parts.append(f"ball at ({v[0]:.3f}, {v[1]:.3f}) m")
+        elif k == "t_trigger":
+            parts.append(f"triggered at {v:.3f} s")
+        elif k == "face":
+            parts.append("on the kicker face" if v else "on the body")
+        elif k == "mode":
+            parts.append(str(v).replace("_", " "))
+        else:
+            parts.append(f"{k.replace('_', ' ')} {_value_text(v)}")
+    return ", ".join(parts)
+
+
 @click.command(name="demo-pass")
 @click.option("--distance", default=2.0, show_default=True, help="Distance A to B [m].")
 @click.option("--speed", default=3.0, show_default=True, help="A's kick speed [m/s].")
@@ -116,9 +150,7 @@ def demo_pass(distance, speed, receive, back_speed, profile, vision, seed):
         ev.add_column(col)
     for e in r["events"]:
         who = f"{e.team} {e.robot_id}" if e.robot_id is not None else (e.team or "-")
-        detail = {k: (round(v, 3) if isinstance(v, float) else v) for k, v in e.detail.items()
-                  if k not in ("v_in", "v_out", "ball_vel")}
-        ev.add_row(f"{e.t:.3f}", e.kind, who, str(detail))
+        ev.add_row(f"{e.t:.3f}", e.kind, who, detail_text(e.detail))
     con.print(ev)
     if r["t_arrive"] is None:
         con.print("[red]the ball did not reach B[/red]")
