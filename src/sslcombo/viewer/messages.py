@@ -19,7 +19,7 @@ from .timeline import MAX_SPEED, MIN_SPEED
 MAX_MESSAGE_BYTES = 4096  #: the WebSocket's max_size for messages from the page
 
 #: overlay names the page can switch
-OVERLAYS = ("dominant", "passes", "prediction", "roles", "debug")
+OVERLAYS = ("dominant", "passes", "prediction", "roles", "debug", "trails")
 
 #: dominant-region arrival-time models the page may ask for (names from sslcombo.analysis)
 DOMINANT_MODELS = ("paper", "reachable-disc", "bang-bang")
@@ -36,6 +36,7 @@ SCHEMA: dict[str, dict[str, tuple]] = {
     "dominant_model": {"model": ("enum", DOMINANT_MODELS)},
     "list_trials": {},
     "open_trial": {"id": ("str", 200)},
+    "compare": {"run": ("str", 200)},
     "ping": {"seq?": ("int", (0, 2**53))},
 }
 

@@ -142,7 +142,7 @@ class ResultsFolder:
                 cls = str(r.get("cls") or r.get("outcome") or "unclassified")
                 how = "recorded" if rec_path else "re-run"
                 tid = f"{run}/{r['trial']}"
-                self.trials[tid] = Trial(tid, cls, f"{name} #{r['trial']} seed {r.get('seed')} ({how})", rec_path,
+                self.trials[tid] = Trial(tid, cls, f"{name} #{r['trial']} ({how})", rec_path,
                                          scenario if isinstance(scenario, dict) else None,
                                          r.get("seed") if isinstance(r.get("seed"), int) else None,
                                          r.get("outcome") if isinstance(r.get("outcome"), str) else None)
@@ -170,11 +170,19 @@ class ResultsFolder:
         return trial_id in self.trials
 
     def listing(self) -> dict:
-        """The message that lists the trials, sorted by outcome."""
-        items = sorted(self.trials.values(), key=lambda t: (t.outcome != "success", t.outcome, t.id))
+        """The message that lists the trials, by outcome, then by run and trial number (#2 before #10)."""
+        items = sorted(self.trials.values(), key=lambda t: (t.outcome != "success", t.outcome, *trial_order(t.id)))
+        runs: dict[str, list[int]] = {}
+        for t in self.trials.values():
+            if not t.id.startswith("file:"):
+                r = runs.setdefault(t.id.rsplit("/", 1)[0], [0, 0])
+                r[0] += 1
+                r[1] += t.recording is not None
         return {"type": "trials", "folder": self.folder.name,
-                "trials": [{"id": t.id, "outcome": t.outcome, "label": t.label, "recorded": t.recording is not None}
+                "trials": [{"id": t.id, "outcome": t.outcome, "label": t.label, "recorded": t.recording is not None,
+                            **({"seed": str(t.seed)} if t.seed is not None else {})}
                            for t in items],
+                "runs": [{"run": k, "trials": v[0], "recorded": v[1]} for k, v in sorted(runs.items())],
                 "problems": self.problems[:20]}
 
     def opening_text(self, trial_id: str) -> str:
@@ -187,10 +195,12 @@ class ResultsFolder:
         if t.recording is not None:
             tl = RecordingSource(t.recording).open()
             tl.name = t.label
-            return tl
-        if t.scenario is None or t.seed is None:
+        elif t.scenario is None or t.seed is None:
             raise ConfigError(f"trial {trial_id} has no recording and its journal lacks the scenario or seed")
-        return rerun(scenario_from_dict(t.scenario), t.seed, t.label, t.expected)
+        else:
+            tl = rerun(scenario_from_dict(t.scenario), t.seed, t.label, t.expected)
+        tl.meta = {**tl.meta, "class": t.outcome}  # the header names the outcome as the list does
+        return tl
 
 
 def rerun(scenario: Scenario, seed: int, label: str, expected: str | None = None) -> Timeline:
@@ -211,6 +221,12 @@ def rerun(scenario: Scenario, seed: int, label: str, expected: str | None = None
         log.warning("%s: %s", label, msg)
         tl.meta = {**tl.meta, "warning": msg}
     return tl
+
+
+def trial_order(trial_id: str) -> tuple:
+    """Sort key of a trial id: its run, then its trial number as a number (``run/2`` before ``run/10``)."""
+    run, _, n = trial_id.rpartition("/")
+    return (run, int(n), "") if n.isdigit() else (run, -1, n)
 
 
 def _looks_like_recording(p: Path) -> bool:

@@ -33,6 +33,7 @@ from ..world.ball_model import load_ball
 from .messages import DOMINANT_MODELS, OVERLAYS, MAX_MESSAGE_BYTES, MessageError, parse_message
 from .overlays import ball_path, clean_shapes
 from .robots import team_profiles
+from .series import roles_of, series_message
 from .static_files import load_static, lookup
 from .timeline import Player, Timeline, check_speed
 
@@ -42,7 +43,8 @@ FRAME_RATE = 60.0  #: [Hz] how often a session looks for a new frame to send
 TIMELINE_INFO_PERIOD = 0.25  #: [s] slider updates of a growing timeline at most this often
 EVENT_WINDOW = 1.5  #: [s] events this recent are listed with a frame
 MAX_CONTROL_BACKLOG = 64  #: unsent control messages kept per page (oldest dropped beyond)
-DEFAULT_OVERLAYS = {"dominant": False, "passes": True, "prediction": True, "roles": True, "debug": True}
+DEFAULT_OVERLAYS = {"dominant": False, "passes": True, "prediction": True, "roles": True, "debug": True,
+                    "trails": True}
 LOOPBACK = ("127.0.0.1", "localhost", "::1")
 
 
@@ -158,7 +160,7 @@ class ViewerServer:
         return {"type": "source", "kind": getattr(self.source, "kind", "results") if self.results is None else "trial",
                 "name": tl.name, "meta": safe_meta, "field": tl.field,
                 "robot": {"radius": profile.radius, "kicker_offset": profile.kicker_offset},
-                "ball": {"radius": self.ball.radius}}
+                "ball": {"radius": self.ball.radius}, "roles": roles_of(meta)}
 
 
 def _response(status: int, content_type: str, body: bytes) -> Response:
@@ -197,6 +199,7 @@ class Session:
         self.dominant_index: int | None = None
         self.dominant_task: asyncio.Future | None = None
         self.dominant_cache: dict[tuple, dict] = {}
+        self.series_sent = False
 
     # -- outbox ------------------------------------------------------------------------------------
     def post(self, msg: dict) -> None:
@@ -284,7 +287,9 @@ class Session:
     def attach(self, tl: Timeline) -> None:
         """Show timeline ``tl`` from its start (a live vision feed: from its newest frame)."""
         vision = getattr(self.server.source, "kind", "") == "vision"
-        self.player = Player(tl, speed=self.server.speed, playing=True, live_edge=vision)
+        # a recording or a trial opens paused on its first frame; live vision plays its newest
+        self.player = Player(tl, speed=self.server.speed, playing=vision, live_edge=vision)
+        self.series_sent = False
         self.sent_index = None
         self.field_version = tl.field_version
         self.dominant_index = None
@@ -298,6 +303,14 @@ class Session:
         warning = tl.meta.get("warning") if isinstance(tl.meta, dict) else None
         if isinstance(warning, str) and warning:
             self.post({"type": "status", "message": warning})
+        self.send_series(tl)
+
+    def send_series(self, tl: Timeline) -> None:
+        """The plots and markers of a complete timeline, once (a live one: when it completes)."""
+        if self.series_sent or not tl.complete or not len(tl):
+            return
+        self.series_sent = True
+        self.post(series_message(tl, team_profiles(tl.meta)[0].kicker_offset))
 
     def tick(self, now: float) -> None:
         p = self.player
@@ -311,6 +324,7 @@ class Session:
             self.dominant_cache.clear()
             self.dirty = True
         idx = p.current(now)
+        self.send_series(tl)
         info = tl.info()
         key = (info["first"], info["last"], info["complete"], info["error"], p.playing, p.speed)
         structural = self.info_key is None or key[2:] != self.info_key[2:]
@@ -346,8 +360,10 @@ class Session:
         ball = fr.get("ball")
         msg = {"type": "frame", "index": idx, "t": t,
                "ball": None if ball is None else {k: ball[k] for k in ("x", "y", "vx", "vy") if k in ball},
-               "robots": [{"team": r["team"], "id": r["id"], "x": r["x"], "y": r["y"], "theta": r["theta"]}
+               "robots": [{"team": r["team"], "id": r["id"], "x": r["x"], "y": r["y"], "theta": r["theta"],
+                           **{k: r[k] for k in ("vx", "vy") if isinstance(r.get(k), (int, float))}}
                           for r in fr["robots"]],
+               "commands": [_command(c) for c in fr.get("commands", [])[:32] if isinstance(c, dict)],
                "play": _text(fr.get("play")),
                "tactics": {_text(k, 20): _text(v) for k, v in list(tactics.items())[:32]},
                "shapes": shapes, "dropped_shapes": dropped,
@@ -424,6 +440,11 @@ class Session:
         if kind == "dominant_model":
             self.model = msg["model"]
             self.dominant_index = None
+            self.latest.pop("dominant", None)  # an unsent map of the old model is stale
+            self.tick(now)  # paused or not: compute the new model's map now
+            return
+        if kind == "compare":
+            await self.compare(msg["run"])
             return
         p = self.player
         if p is None:
@@ -442,6 +463,24 @@ class Session:
         self.dirty = True
         self.info_key = None  # send the timeline state now
         self.tick(now)
+
+    async def compare(self, run: str) -> None:
+        """Send the comparison of the recorded trials of ``run`` (ball paths, failure heat map)."""
+        from .compare import compare_message
+
+        results = self.server.results
+        if results is None:
+            self.error("no results folder is open: trials can be compared only in one")
+            return
+        self.post({"type": "status", "message": f"reading the recorded trials of {run}…"})
+        try:
+            msg = await self.loop.run_in_executor(None, compare_message, list(results.trials.values()), run)
+        except SslComboError as exc:
+            self.error(str(exc))
+            return
+        finally:
+            self.post({"type": "status", "message": ""})
+        self.post(msg)
 
     async def open_trial(self, trial_id: str) -> None:
         results = self.server.results
@@ -465,6 +504,13 @@ class Session:
 def _is_recent(e: dict, t: float) -> bool:
     et = e.get("t")
     return isinstance(et, (int, float)) and t - EVENT_WINDOW <= et <= t
+
+
+def _command(c: dict) -> dict:
+    """A frame's command to one robot, for the page's robot panel (numbers and short names only)."""
+    return {k: (_text(v, 20) if isinstance(v, str) else v) for k, v in c.items()
+            if k in ("team", "id", "forward", "left", "angular", "kick_speed", "kick_mode", "dribble")
+            and (_plain(v) or isinstance(v, bool))}
 
 
 def _event(e: dict) -> dict:
