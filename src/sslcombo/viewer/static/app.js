@@ -1,6 +1,7 @@
 // sslcombo viewer page: draws the frames the server streams over the WebSocket.
 // Latest frame wins: a frame that arrives before the previous one was drawn replaces it.
 // Field coordinates are metres, +x right, +y up; window.sslViewer exposes the transform.
+// Parts: labels.js (label placement), plots.js (plots and markers under the field), legend.js.
 "use strict";
 
 (function () {
@@ -9,6 +10,15 @@
   const BALL_FILL = "#ff7a00";
   const GRASS = "#2f7a34", RUNOFF = "#276a2c", LINE = "#f2f2f2";
   const CELL = { NONE: 0, OURS: 1, THEIRS: 101 };  // see sslcombo/viewer/overlays.py
+  const OUTCOME_COLOR = { success: "#4cd964", missed_redirect: "#ff9f43", intercepted: "#ff4d4d", saved: "#c56cf0",
+    wide: "#ff66c4", timeout: "#9e9e9e", error: "#ffffff", unclassified: "#cccccc" };
+  const TRAIL_SECONDS = 1.5;  // [s] of trail behind the ball and the robots
+  const P = window.sslParts;
+  const ICON = {
+    play: '<svg viewBox="0 0 16 16" width="14" height="14"><path d="M3 2 L14 8 L3 14 Z" fill="currentColor"/></svg>',
+    pause: '<svg viewBox="0 0 16 16" width="14" height="14"><rect x="3" y="2" width="3.5" height="12" fill="currentColor"/>' +
+      '<rect x="9.5" y="2" width="3.5" height="12" fill="currentColor"/></svg>',
+  };
 
   const canvas = document.getElementById("field");
   const ctx = canvas.getContext("2d");
@@ -17,7 +27,9 @@
   const state = {
     connected: false, mode: null, source: null, field: null,
     robot: { radius: 0.09, kicker_offset: 0.08 }, ball: { radius: 0.0215 },
-    overlays: { dominant: false, passes: true, prediction: true, roles: true, debug: true },
+    overlays: { dominant: false, passes: true, prediction: true, roles: true, debug: true, trails: true },
+    series: null, compare: null, showCompare: true, selected: null, view: { zoom: 1, panX: 0, panY: 0 },
+    labels: [], hiddenLabels: 0, legendRows: [], measure: null, roles: {},
     frame: null, pending: null, drawnIndex: null, timeline: null,
     dominant: null, dominantCanvas: null, trials: [], currentTrial: null,
     error: null, stats: { received: 0, drawn: 0, skipped: 0, bytes: 0, recent: [], fps: 0 },
@@ -33,8 +45,12 @@
     if (canvas.width !== w || canvas.height !== h) { canvas.width = w; canvas.height = h; }
     const f = state.field;
     const hx = f ? f.length / 2 + (f.boundary || 0) + 0.05 : 3, hy = f ? f.width / 2 + (f.boundary || 0) + 0.05 : 2;
-    const s = Math.min(w / (2 * hx), h / (2 * hy));
-    state.transform = { scale: s, ox: w / 2, oy: h / 2, width: w, height: h };
+    const s = Math.min(w / (2 * hx), h / (2 * hy)) * state.view.zoom;
+    state.transform = { scale: s, ox: w / 2 + state.view.panX, oy: h / 2 + state.view.panY, width: w, height: h };
+  }
+  function canvasToWorld(cx, cy) {
+    const t = state.transform;
+    return [(cx - t.ox) / t.scale, (t.oy - cy) / t.scale];
   }
   function worldToCanvas(x, y) {
     const t = state.transform;
@@ -166,27 +182,24 @@
   function drawShapes(frame) {
     ctx.save();
     ctx.lineWidth = 2;
-    const big = `${Math.max(11, Math.round(px(0.09)))}px sans-serif`, small = "10px sans-serif";
     for (const s of frame.shapes || []) {
       if (!shapeVisible(s)) continue;
       ctx.strokeStyle = s.color; ctx.fillStyle = s.color;
-      // debug-layer labels are small and faint, so they do not hide robot ids and play labels
-      ctx.font = s.overlay === "debug" ? small : big;
       ctx.globalAlpha = s.overlay === "debug" ? 0.75 : 1.0;
       let labelAt = null;
       if (s.kind === "line") {
         const a = worldToCanvas(s.a[0], s.a[1]), b = worldToCanvas(s.b[0], s.b[1]);
         ctx.setLineDash(s.layer === "shoot" ? [8, 4] : []);
         ctx.beginPath(); ctx.moveTo(a[0], a[1]); ctx.lineTo(b[0], b[1]); ctx.stroke();
-        if (Math.hypot(b[0] - a[0], b[1] - a[1]) > 40) labelAt = [(a[0] + b[0]) / 2 + 4, (a[1] + b[1]) / 2 - 4];
+        if (Math.hypot(b[0] - a[0], b[1] - a[1]) > 40) labelAt = [(a[0] + b[0]) / 2, (a[1] + b[1]) / 2];
       } else if (s.kind === "point") {
         const p = worldToCanvas(s.p[0], s.p[1]);
         ctx.beginPath(); ctx.arc(p[0], p[1], 4, 0, 2 * Math.PI); ctx.fill();
-        labelAt = [p[0] + 6, p[1] + 14];
+        labelAt = p;
       } else if (s.kind === "circle") {
         const c = worldToCanvas(s.c[0], s.c[1]);
         ctx.beginPath(); ctx.arc(c[0], c[1], Math.max(1, px(s.r)), 0, 2 * Math.PI); ctx.stroke();
-        labelAt = [c[0] + px(s.r) + 4, c[1]];
+        labelAt = [c[0] + px(s.r), c[1]];
       } else if (s.kind === "path" && s.points.length) {
         ctx.beginPath();
         s.points.forEach((q, i) => { const p = worldToCanvas(q[0], q[1]); if (i) ctx.lineTo(p[0], p[1]); else ctx.moveTo(p[0], p[1]); });
@@ -195,10 +208,48 @@
         labelAt = worldToCanvas(last[0], last[1]);
       }
       ctx.setLineDash([]);
-      if (s.label && labelAt) ctx.fillText(s.label, labelAt[0], labelAt[1]);
+      if (s.label && labelAt) pendingLabels.push({ text: s.label, at: labelAt, color: s.color, debug: s.overlay === "debug" });
     }
     ctx.globalAlpha = 1.0;
     ctx.restore();
+  }
+
+  // every label of the frame, placed so that none overlaps another or a robot (labels.js):
+  // robot ids and roles first (always shown), then tactics, then the shapes' labels (left out
+  // where there is no room; the legend still names their colours)
+  let pendingLabels = [];
+  function drawLabels(frame) {
+    const t = state.transform;
+    const placer = new P.LabelPlacer(ctx, { x: 0, y: 0, w: t.width, h: t.height });
+    const R = px(state.robot.radius);
+    for (const r of frame.robots) { const [cx, cy] = worldToCanvas(r.x, r.y); placer.blockDisc(cx, cy, R); }
+    if (frame.ball) { const [bx, by] = worldToCanvas(frame.ball.x, frame.ball.y); placer.blockDisc(bx, by, Math.max(4, px(state.ball.radius))); }
+    const idFont = `bold ${Math.max(11, Math.round(px(0.11)))}px sans-serif`;
+    for (const r of frame.robots) {
+      const [cx, cy] = worldToCanvas(r.x, r.y);
+      const role = state.roles[`${r.team}:${r.id}`];
+      const text = role ? `${r.id} ${role}` : String(r.id);
+      placer.place(text, cx + R * 0.75, cy - R * 0.75, { dx: 0, dy: -Math.max(12, px(0.11)) - 2, font: idFont,
+        fill: role ? "#fffbcc" : "#fff", stroke: "rgba(0,0,0,0.75)", must: true });
+    }
+    if (state.overlays.roles) {
+      const font = `${Math.max(10, Math.round(px(0.08)))}px sans-serif`;
+      for (const r of frame.robots) {
+        const tac = frame.tactics[`${r.team}:${r.id}`];
+        if (!tac) continue;
+        const [cx, cy] = worldToCanvas(r.x, r.y);
+        ctx.font = font;
+        const w = ctx.measureText(tac).width + 4;
+        placer.place(tac, cx, cy + R, { dx: -w / 2, dy: 2, font, fill: "#fff", back: "rgba(0,0,0,0.55)" });
+      }
+    }
+    for (const l of pendingLabels) {
+      placer.place(l.text, l.at[0], l.at[1], { font: l.debug ? "10px sans-serif" : `${Math.max(11, Math.round(px(0.08)))}px sans-serif`,
+        fill: l.color, back: "rgba(0,0,0,0.6)" });
+    }
+    pendingLabels = [];
+    state.labels = placer.placed.map((p) => ({ text: p.text, x: p.x, y: p.y, w: p.w, h: p.h }));
+    state.hiddenLabels = placer.hidden;
   }
 
   function drawBallPath(frame) {
@@ -236,32 +287,10 @@
     ctx.fillStyle = "#222";
     ctx.fillRect(k - bar, -chord, bar, 2 * chord);
     ctx.restore();
-    // id beside the robot (upper right), so the body stays one colour
-    ctx.font = `bold ${Math.max(11, Math.round(px(0.11)))}px sans-serif`;
-    ctx.fillStyle = "#fff";
-    ctx.strokeStyle = "rgba(0,0,0,0.7)";
-    ctx.lineWidth = 3;
-    const tx = cx + R * 0.8, ty = cy - R * 0.8;
-    ctx.strokeText(String(r.id), tx, ty);
-    ctx.fillText(String(r.id), tx, ty);
-  }
-
-  function drawRoles(frame) {
-    if (!state.overlays.roles) return;
-    ctx.save();
-    ctx.font = `${Math.max(10, Math.round(px(0.09)))}px sans-serif`;
-    ctx.textAlign = "center";
-    for (const r of frame.robots) {
-      const tac = frame.tactics[`${r.team}:${r.id}`];
-      if (!tac) continue;
-      const [cx, cy] = worldToCanvas(r.x, r.y);
-      ctx.fillStyle = "rgba(0,0,0,0.55)";
-      const w = ctx.measureText(tac).width + 6, h = Math.max(12, px(0.11));
-      ctx.fillRect(cx - w / 2, cy + px(state.robot.radius) + 2, w, h);
-      ctx.fillStyle = "#fff";
-      ctx.fillText(tac, cx, cy + px(state.robot.radius) + h - 2);
+    if (state.selected === `${r.team}:${r.id}`) {
+      ctx.save(); ctx.strokeStyle = "#ff3bd4"; ctx.lineWidth = 2.5;
+      ctx.beginPath(); ctx.arc(cx, cy, R + 5, 0, 2 * Math.PI); ctx.stroke(); ctx.restore();
     }
-    ctx.restore();
   }
 
   function drawBall(ball) {
@@ -286,23 +315,161 @@
     ctx.restore();
   }
 
+  // the series sample at or before frame index `index`
+  function sampleAt(index) {
+    const s = state.series;
+    if (!s || !s.index.length) return -1;
+    let lo = 0, hi = s.index.length - 1;
+    if (index < s.index[0]) return -1;
+    while (lo < hi) { const mid = (lo + hi + 1) >> 1; if (s.index[mid] <= index) lo = mid; else hi = mid - 1; }
+    return lo;
+  }
+
+  function drawTrail(points, i0, i1, color, width) {
+    ctx.save();
+    ctx.strokeStyle = color; ctx.lineWidth = width; ctx.lineCap = "round";
+    for (let i = Math.max(i0, 1); i <= i1; i++) {
+      const a = points[i - 1], b = points[i];
+      if (!a || !b) continue;
+      ctx.globalAlpha = 0.15 + 0.75 * (i - i0) / Math.max(1, i1 - i0);  // fades into the past
+      const p = worldToCanvas(a[0], a[1]), q = worldToCanvas(b[0], b[1]);
+      ctx.beginPath(); ctx.moveTo(p[0], p[1]); ctx.lineTo(q[0], q[1]); ctx.stroke();
+    }
+    ctx.restore();
+  }
+
+  function drawTrails(fr) {
+    const s = state.series;
+    if (!state.overlays.trails || !s) return;
+    const i1 = sampleAt(fr.index);
+    if (i1 < 1) return;
+    let i0 = i1;
+    while (i0 > 0 && s.t[i1] - s.t[i0 - 1] <= TRAIL_SECONDS) i0--;
+    for (const [key, pts] of Object.entries(s.robots)) {
+      drawTrail(pts, i0, i1, key.startsWith("yellow") ? "#fff07a" : "#8fb0ff", 2);
+    }
+    drawTrail(s.ball, i0, i1, "#ffb347", 3);
+  }
+
+  function drawCompare() {
+    const c = state.compare;
+    if (!c || !state.showCompare) return;
+    ctx.save();
+    const h = c.heat;
+    if (h && h.max > 0) {
+      for (let j = 0; j < h.ny; j++) for (let i = 0; i < h.nx; i++) {
+        const n = h.counts[j * h.nx + i];
+        if (!n) continue;
+        const [x0, y0] = worldToCanvas(h.x0 + i * h.cell, h.y0 + (j + 1) * h.cell);
+        ctx.fillStyle = `rgba(255,40,40,${(0.25 + 0.6 * n / h.max).toFixed(3)})`;
+        ctx.fillRect(x0, y0, px(h.cell), px(h.cell));
+      }
+    }
+    for (const p of c.paths) {
+      ctx.strokeStyle = OUTCOME_COLOR[p.outcome] || "#fff"; ctx.globalAlpha = 0.7; ctx.lineWidth = 1.5;
+      ctx.beginPath();
+      p.points.forEach((q, i) => { const w = worldToCanvas(q[0], q[1]); if (i) ctx.lineTo(w[0], w[1]); else ctx.moveTo(w[0], w[1]); });
+      ctx.stroke();
+    }
+    ctx.globalAlpha = 1;
+    for (const m of c.met) {
+      const [x, y] = worldToCanvas(m.p[0], m.p[1]);
+      ctx.strokeStyle = "#ffffff"; ctx.lineWidth = 1.5;
+      ctx.beginPath(); ctx.arc(x, y, 4, 0, 2 * Math.PI); ctx.stroke();
+    }
+    for (const f of c.points) {
+      const [x, y] = worldToCanvas(f.p[0], f.p[1]);
+      ctx.strokeStyle = OUTCOME_COLOR[f.outcome] || "#fff"; ctx.lineWidth = 2.5;
+      ctx.beginPath(); ctx.moveTo(x - 5, y - 5); ctx.lineTo(x + 5, y + 5); ctx.moveTo(x + 5, y - 5); ctx.lineTo(x - 5, y + 5); ctx.stroke();
+    }
+    ctx.restore();
+  }
+
+  function drawMeasure() {
+    const m = state.measure;
+    if (!m) return;
+    const a = worldToCanvas(m.a[0], m.a[1]), b = worldToCanvas(m.b[0], m.b[1]);
+    ctx.save();
+    ctx.strokeStyle = "#00e5ff"; ctx.lineWidth = 2; ctx.setLineDash([6, 3]);
+    ctx.beginPath(); ctx.moveTo(a[0], a[1]); ctx.lineTo(b[0], b[1]); ctx.stroke();
+    ctx.setLineDash([]);
+    const d = Math.hypot(m.b[0] - m.a[0], m.b[1] - m.a[1]);
+    ctx.font = "bold 13px sans-serif"; ctx.fillStyle = "#00e5ff"; ctx.strokeStyle = "#000"; ctx.lineWidth = 3;
+    const text = `${d.toFixed(3)} m`;
+    ctx.strokeText(text, b[0] + 8, b[1] - 8); ctx.fillText(text, b[0] + 8, b[1] - 8);
+    ctx.restore();
+  }
+
   function draw() {
     fit();
     drawField();
     drawDominant();
     drawFieldLines();
+    drawCompare();
     const fr = state.frame;
     if (fr) {
+      pendingLabels = [];
+      drawTrails(fr);
       drawShapes(fr);
       drawBallPath(fr);
       for (const r of fr.robots) drawRobot(r);
       drawBall(fr.ball);
-      drawRoles(fr);
+      drawLabels(fr);
       drawHud(fr);
       state.drawnIndex = fr.index;
     }
+    drawMeasure();
+    plots.draw(fr ? fr.t : null);
+    state.legendRows = P.drawLegend($("legend"), legendEntries(fr));
     canvas.dataset.frameIndex = fr ? String(fr.index) : "";
     canvas.dataset.dominantIndex = state.overlays.dominant && state.dominant ? String(state.dominant.index) : "";
+    canvas.dataset.dominantModel = state.overlays.dominant && state.dominant ? state.dominant.model : "";
+    canvas.dataset.zoom = String(state.view.zoom);
+  }
+
+  // ---------------------------------------------------------------- legend
+  function legendEntries(fr) {
+    const out = [];
+    const add = (group, e) => out.push({ group, ...e });
+    add("robots & ball", { swatch: "dot", color: TEAM_FILL.blue, r: 6, label: "blue team (ours); flat side: kicker" });
+    add("robots & ball", { swatch: "dot", color: TEAM_FILL.yellow, r: 6, label: "yellow team (opponents)" });
+    add("robots & ball", { swatch: "dot", color: BALL_FILL, r: 4, label: "ball" });
+    if (Object.keys(state.roles).length) add("robots & ball", { swatch: "text", color: "#fffbcc", text: "1 B", label: "id and role in the play (A passes, B redirects, C shoots)" });
+    if (state.selected) add("robots & ball", { swatch: "ring", color: "#ff3bd4", label: `selected: ${state.selected}` });
+    if (state.overlays.dominant) {
+      const model = state.dominant ? state.dominant.model : $("dr-model").value;
+      add(`dominant region (${model})`, { swatch: "fill", color: "rgb(40,110,255)", alpha: 0.55, label: "blue reaches first (stronger: bigger lead)" });
+      add(`dominant region (${model})`, { swatch: "fill", color: "rgb(255,215,0)", alpha: 0.55, label: "yellow reaches first" });
+      add(`dominant region (${model})`, { swatch: "dash", color: "rgba(255,255,255,0.9)", dash: [6, 3], label: "boundary: both arrive together" });
+    }
+    const seen = new Set();
+    for (const s of (fr && fr.shapes) || []) {
+      if (!shapeVisible(s)) continue;
+      const name = P.legendLabel(s.label) || s.layer;
+      const key = `${s.overlay}|${s.color}|${name}|${s.kind}`;
+      if (seen.has(key)) continue;
+      seen.add(key);
+      const group = { passes: "pass & shoot lines", prediction: "ball path & meeting point", roles: "play, roles & tactics", debug: "debug shapes" }[s.overlay] || s.overlay;
+      const swatch = s.kind === "point" ? "dot" : s.kind === "circle" ? "ring" : s.layer === "shoot" ? "dash" : "line";
+      add(group, { swatch, color: s.color, dash: [8, 4], label: `${name} (${s.layer} ${s.kind})` });
+    }
+    if (state.overlays.prediction) add("ball path & meeting point", { swatch: "dash", color: "rgba(255,150,40,0.85)", dash: [4, 4], label: "ball's path, two-phase model (viewer)" });
+    if (state.overlays.roles && fr && Object.keys(fr.tactics || {}).length) add("play, roles & tactics", { swatch: "box", color: "#000", label: "the robot's tactic" });
+    if (state.overlays.trails && state.series) {
+      add("trails", { swatch: "line", color: "#ffb347", width: 3, label: `ball, last ${TRAIL_SECONDS} s` });
+      add("trails", { swatch: "line", color: "#8fb0ff", label: "blue robots" });
+      add("trails", { swatch: "line", color: "#fff07a", label: "yellow robots" });
+    }
+    if (state.compare && state.showCompare) {
+      const g = `compare: ${state.compare.run}`;
+      for (const [o, n] of Object.entries(state.compare.counts)) add(g, { swatch: "line", color: OUTCOME_COLOR[o] || "#fff", label: `${o} (${n}): ball path` });
+      add(g, { swatch: "cross", color: "#ff4d4d", label: "where the play broke (colour: outcome)" });
+      add(g, { swatch: "ring", color: "#ffffff", r: 4, label: "where B met the ball" });
+      add(g, { swatch: "gradient", from: "rgba(255,40,40,0.25)", color: "rgba(255,40,40,0.85)",
+        label: `failures per ${state.compare.heat.cell} m cell (max ${state.compare.heat.max})` });
+    }
+    if (state.measure) add("tools", { swatch: "dash", color: "#00e5ff", dash: [6, 3], label: "distance (shift-drag)" });
+    return out;
   }
 
   function loop() {
@@ -327,7 +494,31 @@
     el.classList.toggle("info", kind === "info");
   }
 
+  function robotInfo(fr) {
+    const el = $("robot-info");
+    if (!state.selected || !fr) { el.textContent = "click a robot"; return; }
+    const r = fr.robots.find((q) => `${q.team}:${q.id}` === state.selected);
+    if (!r) { el.textContent = `${state.selected}: not seen in this frame`; return; }
+    const role = state.roles[state.selected];
+    const lines = [`${r.team} ${r.id}${role ? ` (role ${role})` : ""}`,
+      `at (${r.x.toFixed(3)}, ${r.y.toFixed(3)}) m, heading ${(r.theta * 180 / Math.PI).toFixed(1)}°`];
+    if (r.vx !== undefined) {
+      const sp = Math.hypot(r.vx, r.vy);
+      const lim = state.series && state.series.limits[r.team];
+      lines.push(`velocity (${r.vx.toFixed(2)}, ${r.vy.toFixed(2)}) m/s`, `speed ${sp.toFixed(2)} m/s` + (lim ? ` of ${lim.toFixed(1)} (${Math.round(100 * sp / lim)} %)` : ""));
+    }
+    const tac = fr.tactics[state.selected];
+    lines.push(`tactic ${tac || "–"}`);
+    const c = (fr.commands || []).find((q) => q.team === r.team && q.id === r.id);
+    if (c) {
+      lines.push(`command: forward ${(+c.forward).toFixed(2)}, left ${(+c.left).toFixed(2)} m/s,`,
+        `  turn ${(+c.angular).toFixed(2)} rad/s` + (c.kick_mode && c.kick_mode !== "none" ? `, kick ${c.kick_mode} ${(+c.kick_speed).toFixed(1)} m/s` : ""));
+    } else lines.push("command: – (not recorded)");
+    el.textContent = lines.join("\n");
+  }
+
   function updatePanel(fr) {
+    robotInfo(fr);
     $("time").textContent = `${fr.t.toFixed(2)} s  #${fr.index}`;
     if (!state.seeking) $("timeline").value = String(fr.index);
     $("play-name").textContent = fr.play || "–";
@@ -356,7 +547,10 @@
     state.timeline = m;
     const slider = $("timeline");
     slider.min = String(Math.max(0, m.first)); slider.max = String(Math.max(0, m.last));
-    $("play").textContent = m.playing ? "⏸" : "▶";
+    const play = $("play"), want = m.playing ? "pause" : "play";
+    if (play.dataset.icon !== want) {
+      play.innerHTML = ICON[want]; play.dataset.icon = want; play.setAttribute("aria-label", want);
+    }
     const sel = $("speed");
     if (Math.abs(parseFloat(sel.value) - m.speed) > 1e-9) {
       let found = false;
@@ -377,6 +571,12 @@
     filter.value = chosen in counts ? chosen : "";
     $("trial-summary").textContent = `${m.folder || ""}: ${state.trials.length} trials` +
       (m.problems && m.problems.length ? ` (${m.problems.length} unreadable)` : "");
+    const runs = $("compare-run"), had = runs.value;
+    runs.replaceChildren();
+    for (const r of m.runs || []) runs.add(new Option(`${r.run} (${r.recorded} of ${r.trials} recorded)`, r.run));
+    if (had) runs.value = had;
+    $("compare").disabled = !(m.runs && m.runs.length);
+    $("source-name").textContent = `results: ${m.folder || ""} (pick a trial)`;
     renderTrials();
     if (m.problems && m.problems.length) banner(m.problems.join("\n"));
   }
@@ -391,6 +591,7 @@
       const o = document.createElement("span"); o.className = "outcome"; o.textContent = t.outcome;
       li.appendChild(o);
       li.appendChild(document.createTextNode(` ${t.label}`));
+      if (t.seed) li.title = `seed ${t.seed}`;
       if (t.id === state.currentTrial) li.classList.add("current");
       li.addEventListener("click", () => { state.currentTrial = t.id; send({ type: "open_trial", id: t.id }); renderTrials(); });
       ul.appendChild(li);
@@ -415,8 +616,12 @@
       case "source":
         state.source = m; state.field = m.field; state.robot = m.robot; state.ball = m.ball;
         state.frame = null; state.pending = null; state.dominant = null; state.dominantCanvas = null;
+        state.series = null; plots.setSeries(null); state.roles = m.roles || {}; state.selected = null;
         state.error = null; banner("");
-        $("source-name").textContent = `${m.kind}: ${m.name}` + (m.meta && m.meta.outcome ? ` (${m.meta.outcome})` : "");
+        {
+          const outcome = m.meta && (m.meta.class || m.meta.outcome);
+          $("source-name").textContent = `${m.kind}: ${m.name}` + (outcome ? ` (${outcome})` : "");
+        }
         state.needsDraw = true;
         break;
       case "timeline": showTimeline(m); break;
@@ -425,7 +630,15 @@
         if (state.pending) state.stats.skipped++;
         state.pending = m;
         break;
+      case "series": state.series = m; plots.setSeries(m); state.roles = m.roles || state.roles; state.needsDraw = true; break;
+      case "compare":
+        state.compare = m; state.showCompare = true; $("ov-compare").checked = true;
+        $("compare-summary").textContent = `${m.run}: ${m.recorded} of ${m.trials} trials recorded and drawn; ` +
+          Object.entries(m.counts).map(([o, n]) => `${o} ${n}`).join(", ");
+        state.needsDraw = true;
+        break;
       case "dominant":
+        if (m.model !== $("dr-model").value) break;  // a map of a model no longer chosen
         try {
           state.dominantCanvas = buildDominantCanvas(m);
           state.dominant = m;
@@ -447,10 +660,14 @@
 
   function connect() {
     ws = new WebSocket(`ws://${location.host}/ws`);
-    ws.onopen = () => { state.connected = true; retryMs = 500; };
+    ws.onopen = () => {
+      state.connected = true; retryMs = 500;
+      if (!state.source) $("source-name").textContent = "connected";
+    };
     ws.onmessage = onMessage;
     ws.onclose = (ev) => {
       state.connected = false;
+      $("source-name").textContent = "disconnected";
       if (ev.code === 1009) banner("the viewer closed the connection: a message was too large");
       else if (!state.error) banner("disconnected from the viewer; reconnecting…", "info");
       setTimeout(connect, retryMs);
@@ -465,7 +682,7 @@
       if (box) box.checked = !!state.overlays[name];
     }
   }
-  for (const name of ["dominant", "passes", "prediction", "roles", "debug"]) {
+  for (const name of ["dominant", "passes", "prediction", "roles", "debug", "trails"]) {
     $(`ov-${name}`).addEventListener("change", (e) => {
       state.overlays[name] = e.target.checked;
       state.needsDraw = true;
@@ -486,15 +703,108 @@
     if (now - lastSeek > 40) { lastSeek = now; send({ type: "seek", index: parseInt(slider.value, 10) }); }
   });
   slider.addEventListener("change", () => { state.seeking = false; send({ type: "seek", index: parseInt(slider.value, 10) }); });
+  function currentIndex() { return state.frame ? state.frame.index : 0; }
+  function jump(dir) {
+    const m = P.jumpTarget(state.series && state.series.markers, currentIndex(), dir);
+    if (m) { send({ type: "pause" }); send({ type: "seek", index: m.index }); }
+    return m;
+  }
   window.addEventListener("keydown", (e) => {
-    if (e.target.tagName === "INPUT" && e.target.type !== "checkbox") return;
+    const tag = e.target.tagName;
+    if ((tag === "INPUT" && e.target.type !== "checkbox") || tag === "SELECT") return;
     if (e.key === " ") { e.preventDefault(); $("play").click(); }
     else if (e.key === "ArrowRight") send({ type: "step", delta: 1 });
     else if (e.key === "ArrowLeft") send({ type: "step", delta: -1 });
+    else if (e.key === "]" || e.key === "PageDown") { e.preventDefault(); jump(1); }
+    else if (e.key === "[" || e.key === "PageUp") { e.preventDefault(); jump(-1); }
+    else if (e.key === "Home") { send({ type: "pause" }); send({ type: "seek", index: state.timeline ? state.timeline.first : 0 }); }
+    else if (e.key === "End") { send({ type: "pause" }); send({ type: "seek", index: state.timeline ? state.timeline.last : 0 }); }
+    else if (e.key === "+" || e.key === "=") zoomAt(1.25);
+    else if (e.key === "-") zoomAt(0.8);
+    else if (e.key === "0") resetView();
   });
   window.addEventListener("resize", () => { state.needsDraw = true; });
 
-  window.sslViewer = { state, worldToCanvas, canvas, send, redraw: () => { state.needsDraw = true; } };
+  // zoom about a canvas point (CSS px; default: the centre), pan by dragging, click to pick a robot
+  function zoomAt(factor, cssX, cssY) {
+    const dpr = window.devicePixelRatio || 1, t = state.transform;
+    const cx = cssX === undefined ? t.width / 2 : cssX * dpr, cy = cssY === undefined ? t.height / 2 : cssY * dpr;
+    const [wx, wy] = canvasToWorld(cx, cy);
+    const zoom = Math.min(20, Math.max(0.5, state.view.zoom * factor));
+    state.view.zoom = zoom;
+    fit();
+    const [nx, ny] = worldToCanvas(wx, wy);
+    state.view.panX += cx - nx; state.view.panY += cy - ny;
+    state.needsDraw = true;
+  }
+  function resetView() { state.view = { zoom: 1, panX: 0, panY: 0 }; state.needsDraw = true; }
+  function robotAt(cx, cy) {
+    const fr = state.frame;
+    if (!fr) return null;
+    let best = null, bd = px(state.robot.radius) * 1.3;
+    for (const r of fr.robots) {
+      const [x, y] = worldToCanvas(r.x, r.y), d = Math.hypot(x - cx, y - cy);
+      if (d < bd) { bd = d; best = `${r.team}:${r.id}`; }
+    }
+    return best;
+  }
+  canvas.addEventListener("wheel", (e) => {
+    e.preventDefault();
+    const r = canvas.getBoundingClientRect();
+    zoomAt(e.deltaY < 0 ? 1.2 : 1 / 1.2, e.clientX - r.left, e.clientY - r.top);
+  }, { passive: false });
+  let drag = null;
+  canvas.addEventListener("mousedown", (e) => {
+    const r = canvas.getBoundingClientRect(), dpr = window.devicePixelRatio || 1;
+    const cx = (e.clientX - r.left) * dpr, cy = (e.clientY - r.top) * dpr;
+    drag = { x: e.clientX, y: e.clientY, panX: state.view.panX, panY: state.view.panY, moved: false, cx, cy,
+      measure: e.shiftKey };
+    if (e.shiftKey) { const w = canvasToWorld(cx, cy); state.measure = { a: w, b: w }; }
+  });
+  window.addEventListener("mousemove", (e) => {
+    if (!drag) return;
+    const dpr = window.devicePixelRatio || 1, dx = e.clientX - drag.x, dy = e.clientY - drag.y;
+    if (Math.hypot(dx, dy) > 4) drag.moved = true;
+    if (drag.measure) {
+      const r = canvas.getBoundingClientRect();
+      state.measure.b = canvasToWorld((e.clientX - r.left) * dpr, (e.clientY - r.top) * dpr);
+    } else if (drag.moved) { state.view.panX = drag.panX + dx * dpr; state.view.panY = drag.panY + dy * dpr; }
+    state.needsDraw = true;
+  });
+  window.addEventListener("mouseup", () => {
+    if (drag && !drag.moved && !drag.measure) {
+      state.selected = robotAt(drag.cx, drag.cy);
+      if (!state.selected) state.measure = null;
+      robotInfo(state.frame);
+      state.needsDraw = true;
+    }
+    drag = null;
+  });
+  canvas.addEventListener("dblclick", resetView);
+
+  // the plots: a click goes to that time (to a marker, when one is within a few pixels)
+  const plots = new P.Plots($("plots"));
+  $("plots").addEventListener("click", (e) => {
+    const r = $("plots").getBoundingClientRect(), x = e.clientX - r.left;
+    const m = plots.markerNear(x);
+    const s = state.series;
+    if (!s) return;
+    let index;
+    if (m) index = m.index;
+    else {
+      const t = plots.timeAt(x);
+      if (t === null) return;
+      let i = 0;
+      while (i + 1 < s.t.length && s.t[i + 1] <= t) i++;
+      index = s.index[i];
+    }
+    send({ type: "pause" }); send({ type: "seek", index });
+  });
+  $("compare").addEventListener("click", () => { const run = $("compare-run").value; if (run) send({ type: "compare", run }); });
+  $("ov-compare").addEventListener("change", (e) => { state.showCompare = e.target.checked; state.needsDraw = true; });
+
+  window.sslViewer = { state, worldToCanvas, canvasToWorld, canvas, send, plots, zoomAt, resetView, jump,
+    redraw: () => { state.needsDraw = true; } };
   connect();
   requestAnimationFrame(loop);
 })();
