@@ -213,6 +213,8 @@ def test_page_keeps_up_with_a_60_hz_stream(browser, tmp_path):
         try:
             page.goto(srv.url)
             wait_until(page, "() => window.sslViewer && window.sslViewer.state.drawnIndex !== null")
+            page.click("#play")  # a recording opens paused on its first frame
+            wait_until(page, "() => window.sslViewer.state.timeline && window.sslViewer.state.timeline.playing")
             session = next(iter(srv.server.sessions))
             lags = []
             t0 = time.monotonic()

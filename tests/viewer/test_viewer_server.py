@@ -144,6 +144,7 @@ def test_latest_frame_wins_for_a_slow_page(recording_file, sim_doc):
         async with Running(source=RecordingSource(recording_file), speed=16.0) as srv:
             async with connect(f"ws://127.0.0.1:{srv.port}/ws", max_queue=1) as ws:
                 await recv_until(ws, "frame")
+                await ws.send(json.dumps({"type": "play"}))  # a recording opens paused
                 await asyncio.sleep(1.2)  # 120 frames at 100 Hz take 0.075 s at 16x: the page sleeps through
                 indices = []
                 while True:

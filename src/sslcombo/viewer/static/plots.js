@@ -55,6 +55,14 @@
       return t0 + Math.min(1, Math.max(0, (cssX - LEFT) / (L.w - LEFT - RIGHT))) * (t1 - t0);
     }
 
+    // CSS pixel of value v at time t in the strip called `name` (for tests and tools)
+    pointOf(name, t, v) {
+      const row = this.layout && this.layout.rows.find((r) => r.name === name);
+      if (!row) return null;
+      const y = row.top ? row.y1 - Math.min(v, row.top) / row.top * (row.y1 - row.y0 - 2) - 1 : (row.y0 + row.y1) / 2;
+      return [this.x(t), y];
+    }
+
     markerNear(cssX) {
       if (!this.series) return null;
       let best = null, bd = 6;
@@ -129,6 +137,7 @@
       this.frame(row, label);
       const top = extra && extra.top ? Math.max(this.scaleOf(lines, fixedMax), extra.top * 1.15) : this.scaleOf(lines, fixedMax);
       const y = (v) => row.y1 - Math.min(v, top) / top * (row.y1 - row.y0 - 2) - 1;
+      row.top = top;
       ctx.fillStyle = "#778"; ctx.textAlign = "left";
       ctx.fillText(top.toFixed(1), LEFT + 2, row.y0 + 6);
       if (extra && extra.before) extra.before(y);
