@@ -412,9 +412,9 @@
       drawTrails(fr);
       drawShapes(fr);
       drawBallPath(fr);
+      drawLabels(fr);  // before the bodies: a leader line never crosses a robot or the ball
       for (const r of fr.robots) drawRobot(r);
       drawBall(fr.ball);
-      drawLabels(fr);
       drawHud(fr);
       state.drawnIndex = fr.index;
     }

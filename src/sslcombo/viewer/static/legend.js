@@ -37,8 +37,12 @@
   }
 
   // entries: [{group, swatch, color, label, ...}] -> draws them; returns [{group, label, y, h, sx, sw}]
+  let lastKey = null, lastRows = [];
   function drawLegend(canvas, entries) {
     const dpr = window.devicePixelRatio || 1;
+    const key = JSON.stringify(entries) + dpr + canvas.getBoundingClientRect().width;
+    if (key === lastKey) return lastRows;  // unchanged: the frame's shapes are mostly the same
+    lastKey = key;
     const width = canvas.getBoundingClientRect().width || 236;
     let groups = 0, last = null;
     for (const e of entries) if (e.group !== last) { groups++; last = e.group; }
@@ -69,6 +73,7 @@
       rows.push({ group: e.group, label: e.label, y, h: ROW, sx: 3, sw: SW });
       y += ROW;
     }
+    lastRows = rows;
     return rows;
   }
 

@@ -39,7 +39,7 @@
       this.layout = null;
     }
 
-    setSeries(s) { this.series = s; }
+    setSeries(s) { this.series = s; this.cacheKey = null; }
 
     x(t) {
       const L = this.layout;
@@ -70,13 +70,35 @@
       return best;
     }
 
+    // the plots are drawn once per series and size into an offscreen canvas; each frame copies
+    // it and draws the cursor (a 60 Hz stream must not redraw every line every frame)
     draw(t) {
-      const c = this.canvas, ctx = this.ctx, dpr = window.devicePixelRatio || 1;
+      const c = this.canvas, dpr = window.devicePixelRatio || 1;
       const r = c.getBoundingClientRect();
       const w = Math.max(1, Math.round(r.width * dpr)), h = Math.max(1, Math.round(r.height * dpr));
       if (c.width !== w || c.height !== h) { c.width = w; c.height = h; }
+      const key = `${w}x${h}`;
+      if (this.cacheKey !== key || !this.cache) {
+        this.cache = this.cache || document.createElement("canvas");
+        this.cache.width = w; this.cache.height = h;
+        this.ctx = this.cache.getContext("2d");
+        this.drawStatic(r.width, r.height, dpr);
+        this.cacheKey = key;
+      }
+      const ctx = c.getContext("2d");
+      ctx.setTransform(1, 0, 0, 1, 0, 0);
+      ctx.drawImage(this.cache, 0, 0);
+      if (t !== null && t !== undefined && this.series && this.series.t.length) {
+        ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+        const x = this.x(t);
+        ctx.strokeStyle = "#ffffff"; ctx.lineWidth = 1.5; ctx.setLineDash([]);
+        ctx.beginPath(); ctx.moveTo(x, 0); ctx.lineTo(x, r.height); ctx.stroke();
+      }
+    }
+
+    drawStatic(W, H, dpr) {
+      const ctx = this.ctx;
       ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
-      const W = r.width, H = r.height;
       this.layout = { w: W, h: H, rows: rows(H, this.series ? Object.keys(this.series.states).length : 1) };
       ctx.fillStyle = "#15171a"; ctx.fillRect(0, 0, W, H);
       const s = this.series;
@@ -93,11 +115,6 @@
           const lines = Object.entries(s.kicker_distance).map(([role, v]) => ({ v, color: ROLE_COLOR[role], label: role }));
           this.drawLines(row, "ball to kicker [m]", lines, 2.0);
         } else if (row.name === "states") this.drawStates(row);
-      }
-      if (t !== null && t !== undefined) {
-        const x = this.x(t);
-        ctx.strokeStyle = "#ffffff"; ctx.lineWidth = 1.5; ctx.setLineDash([]);
-        ctx.beginPath(); ctx.moveTo(x, 0); ctx.lineTo(x, H); ctx.stroke();
       }
     }
 
