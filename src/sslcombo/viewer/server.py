@@ -43,6 +43,7 @@ FRAME_RATE = 60.0  #: [Hz] how often a session looks for a new frame to send
 TIMELINE_INFO_PERIOD = 0.25  #: [s] slider updates of a growing timeline at most this often
 EVENT_WINDOW = 1.5  #: [s] events this recent are listed with a frame
 MAX_CONTROL_BACKLOG = 64  #: unsent control messages kept per page (oldest dropped beyond)
+DOMINANT_PATIENCE = 0.3  #: [s] a dominant-region map that takes longer is announced on the page
 DEFAULT_OVERLAYS = {"dominant": False, "passes": True, "prediction": True, "roles": True, "debug": True,
                     "trails": True}
 LOOPBACK = ("127.0.0.1", "localhost", "::1")
@@ -392,8 +393,22 @@ class Session:
 
         fut = self.loop.run_in_executor(None, compute)
         self.dominant_task = fut
+        # say so when a map takes long (the first map of a model compiles its kernels: seconds,
+        # a minute on a busy machine), so a model changed while paused does not look ignored
+        told = []
+
+        def slow() -> None:
+            if not fut.done():
+                told.append(True)
+                self.post({"type": "status", "message": f"computing the dominant region ({model} model) of frame "
+                                                        f"{idx}… (the first map of a model compiles it)"})
+
+        timer = self.loop.call_later(DOMINANT_PATIENCE, slow)
 
         def done(f: asyncio.Future) -> None:
+            timer.cancel()
+            if told:
+                self.post({"type": "status", "message": ""})
             if f.cancelled():
                 return
             exc = f.exception()
