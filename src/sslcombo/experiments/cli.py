@@ -169,7 +169,10 @@ def _study_command(name: str, default_trials: int, doc: str):
                     calibration)
         names = list(STUDIES) if name == "all" else [name]
         docs = run_studies(names, out, opts)
-        click.echo(f"wrote {', '.join(names)} to {Path(out) / 'study'}/")
+        from .batch import wrote_text
+
+        study_dir = Path(out) / "study"
+        click.echo(wrote_text(sorted(p for n in names for p in study_dir.glob(f"{n}.*"))))
         errors = sum(e.get("errors", 0) for d in docs.values() for e in d.get("experiments", ())) + \
             sum(p.get("errors", 0) for d in docs.values() for p in d.get("points", ()))
         if errors:
@@ -217,5 +220,5 @@ def engines_cmd(trials, workers, backend, scheduler, seed, fresh, record, progre
         doc = engines(out, opts, backend=be, rsim_trials=rsim_trials, beds=chosen)
     finally:
         be.close()
-    click.echo(f"wrote {Path(out) / 'study' / 'engines.json'} and engines.md")
+    click.echo(f"wrote {Path(out) / 'study' / 'engines.json'} and {Path(out) / 'study' / 'engines.md'}")
     _fail_on_errors(doc)

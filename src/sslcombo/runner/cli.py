@@ -35,7 +35,8 @@ def episode(scenario: str | None, seed: int | None, out: str | None, replay_path
 
             ignored = [f"SCENARIO {scenario!r}" if scenario is not None else None,
                        *(f"--{n}" for n, v in (("seed", seed), ("out", out), ("plant", plant),
-                                               ("plant-seed", plant_seed), ("engine", engine)) if v is not None)]
+                                               ("plant-seed", plant_seed), ("engine", engine),
+                                               ("json", as_json or None)) if v is not None)]
             ignored = [x for x in ignored if x]
             if ignored:
                 raise click.UsageError(f"--replay re-runs the recording's own scenario, seed and plant; "
