@@ -3,8 +3,10 @@
 Our team's region is shaded (blue, deeper where our lead is larger), the opponents' is left
 light; the thick black curve is the team boundary (margin = 0); the thin grey curves are the
 boundaries between each teammate and each opponent (the paper's Fig. 4 "solid curves"); for
-robots at rest the exact Apollonius circles are drawn dashed on top (they must coincide with
-the grid boundaries under the ``paper`` and ``reachable-disc`` models). Passes are arrows,
+robots at rest the exact Apollonius circles are drawn dashed on top, only the arcs that are the
+team boundary (``edge_pieces``: where that teammate and that opponent are each their team's
+first; they must coincide with the grid boundary under the ``paper`` and ``reachable-disc``
+models). Passes are arrows,
 green when the ball-aware test finds them safe, red when an opponent can intercept, with the
 intercept point marked. ``eq3`` also draws the paper's printed Eq. (3) (dotted red).
 """
@@ -104,14 +106,15 @@ def draw_dominant_region(scene: Scene, *, model: str = "paper", resolution: floa
     # exact zero-velocity boundaries
     at_rest = all(float(np.hypot(*r.vel)) == 0 for r in scene.ours + scene.theirs)
     if model in ("paper", "reachable-disc"):
-        for ro in scene.ours:
-            for rt in scene.theirs:
+        labelled = False
+        for i, ro in enumerate(scene.ours):
+            for j, rt in enumerate(scene.theirs):
                 b = apollonius_boundary(ro.pos, ro.acc, rt.pos, rt.acc)
-                pts = b.points(400, half_length=2 * field.length)
-                ax.plot(pts[:, 0], pts[:, 1], ls="--", lw=1.0, color="#c03030" if not at_rest else "#404040",
-                        zorder=5, label=("exact boundary (Apollonius circle)" if at_rest else
-                                         "exact boundary if both stood still") if ro is scene.ours[0]
-                        and rt is scene.theirs[0] else None)
+                for piece in edge_pieces(b, scene.ours, scene.theirs, i, j, model, dmap.extent):
+                    ax.plot(piece[:, 0], piece[:, 1], ls="--", lw=1.2, color="#c03030" if not at_rest else "#f08c00",
+                            zorder=5, label=None if labelled else ("exact boundary (Apollonius circle)" if at_rest
+                                                                   else "exact boundary if all stood still"))
+                    labelled = True
     if scene.name == "eq3":
         p1, a1, p2, a2 = scene.ours[0].pos, scene.ours[0].acc, scene.theirs[0].pos, scene.theirs[0].acc
         e = paper_eq3(X, Y, p1, a1, p2, a2)
@@ -173,6 +176,25 @@ def draw_dominant_region(scene: Scene, *, model: str = "paper", resolution: floa
         ax.legend(loc="lower left", fontsize=7.5, framealpha=0.85)
     fig.tight_layout()
     return fig, summary
+
+
+def edge_pieces(curve, ours, theirs, i: int, j: int, model: str, extent, n: int = 1440) -> list[np.ndarray]:
+    """The pieces of the boundary ``curve`` between ``ours[i]`` and ``theirs[j]`` that are the team
+    boundary: where ``ours[i]`` is the first of ours and ``theirs[j]`` the first of theirs (every
+    robot at rest, as the curve assumes), inside ``extent`` (x0, x1, y0, y1) [m]. Each piece is
+    an (m, 2) array [m]; a pair whose circle another robot cuts off gives arcs, or nothing."""
+    from dataclasses import replace
+
+    from .arrival import arrival_times
+
+    x0, x1, y0, y1 = extent
+    pts = curve.points(n, half_length=2 * max(x1 - x0, y1 - y0))
+    still = [[arrival_times(replace(r, vel=np.zeros(2)), pts, model) for r in team] for team in (ours, theirs)]
+    t_o, t_t = np.stack(still[0]), np.stack(still[1])
+    first = (t_o[i] <= t_o.min(axis=0) * (1 + 1e-9)) & (t_t[j] <= t_t.min(axis=0) * (1 + 1e-9))
+    keep = first & (pts[:, 0] >= x0) & (pts[:, 0] <= x1) & (pts[:, 1] >= y0) & (pts[:, 1] <= y1)
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], keep.astype(np.int8), [0]])))
+    return [pts[a:b] for a, b in zip(edges[::2], edges[1::2]) if b - a >= 2]
 
 
 def save_dominant_region(scene: Scene, out: str | Path, *, dpi: int = 130, **kwargs) -> dict:
