@@ -45,7 +45,7 @@ def test_invalid_messages_say_what_is_wrong(raw, words):
 def test_static_table_holds_only_the_package_files():
     table = load_static()
     assert set(table) == {"/", "/static/index.html", "/static/app.js", "/static/style.css", "/static/labels.js",
-                          "/static/plots.js", "/static/legend.js"}
+                          "/static/plots.js", "/static/legend.js", "/static/layers.js"}
     assert table["/"].content_type.startswith("text/html")
     assert lookup(table, "/static/app.js?x=1").content_type.startswith("text/javascript")
     for bad in ("/static/../cli.py", "/static/%2e%2e/cli.py", "/etc/passwd", "static/app.js", "/STATIC/app.js"):
