@@ -74,7 +74,14 @@ def test_random_batch_never_slower_than_the_scan():
 
 
 @settings(max_examples=200, deadline=None)
-@given(s=st.floats(-5.0, 5.0), v0=st.floats(-6.0, 6.0), vmax=limit, acc=limit, brake=limit)
+# subnormal distances and speeds (5e-324 m) leave ~1 bit of precision, so T(z) jitters by rounding
+@given(
+    s=st.floats(-5.0, 5.0, allow_subnormal=False),
+    v0=st.floats(-6.0, 6.0, allow_subnormal=False),
+    vmax=limit,
+    acc=limit,
+    brake=limit,
+)
 def test_axis_time_rises_with_smaller_share_except_in_its_dip(s, v0, vmax, acc, brake):
     """The search's premise: T(z) (share 1/z) never falls with z outside [z_m, z*] (the dip)."""
     z = np.exp(np.linspace(0.0, 8.0, 3000))
