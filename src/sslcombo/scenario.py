@@ -28,6 +28,7 @@ B_CONTROLS = ("perpendicular", "along-pass-line")
 PLAYS = ("auto", "shoot", "direct-pass", "123")
 OPPONENT_KINDS = ("stationary-goalie", "active-goalie", "interceptor", "stationary")
 ATTACKER_ROLES = ("A", "B", "C")
+POSITIONINGS = ("fixed", "triangle", "play", "search")  #: "play" is the old name of "triangle"
 ENGINES = ("mujoco", "rsim")  #: physics engines an episode can run on
 REDIRECT_AIMS = ("settled", "spin")  #: how a calibrated AI aims a kick on a moving ball
 
@@ -71,7 +72,9 @@ class Scenario:
     vision: str  #: vision profile name
     b_control: str  #: "perpendicular" or "along-pass-line"
     play: str  #: "auto" (the selection procedure) or a forced play
-    positioning: str  #: "fixed": robots start where given and stay; "play": the play positions B and C
+    #: "fixed": robots start where given and stay; "triangle" (alias "play"): the play positions B
+    #: and C by the paper's rules; "search": by the real-time search over the success model
+    positioning: str
     attackers: dict  #: role ("A", "B", "C") -> Placement; A holds the ball at its kicker
     opponents: tuple[OpponentSpec, ...]
     speeds: Speeds
@@ -157,7 +160,7 @@ def validate(s: Scenario) -> None:
     load_vision_profile(s.vision)
     _choice("b_control", s.b_control, B_CONTROLS)
     _choice("play", s.play, PLAYS)
-    _choice("positioning", s.positioning, ("fixed", "play"))
+    _choice("positioning", s.positioning, POSITIONINGS)
     _choice("engine", s.engine, ENGINES)
     _choice("redirect_aim", s.redirect_aim, REDIRECT_AIMS)
     if not isinstance(s.calibration, str):

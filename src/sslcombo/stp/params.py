@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from ..errors import ConfigError
 
 PLAYS = ("auto", "shoot", "direct-pass", "123")
-POSITIONING = ("play", "fixed")
+POSITIONING = ("triangle", "play", "search", "fixed")  #: "play" is the old name of "triangle"
 B_CONTROLS = ("perpendicular", "along-pass-line")
 PASS_TESTS = ("region", "ball-aware", "both")
 SHOT_TESTS = ("geometric", "ball-aware")
@@ -42,7 +42,10 @@ class PlayParams:
     shot_speed: float = 4.0  #: [m/s] the shot's kick speed (A's in the shoot play, C's otherwise)
     b_control: str = "perpendicular"  #: redirect control mode of B (paper sec. 5.3)
     play: str = "auto"  #: "auto" (the selection procedure of sec. 4.4) or a forced play
-    positioning: str = "play"  #: "play": C and B search their spots; "fixed": they stay where they are
+    #: "triangle" (alias "play"): C takes the best open spot, B the triangle vertex (the paper's
+    #: rules, ``evaluation``); "search": B's and C's spots and the kick speeds from the real-time
+    #: search over the success model (``stp.positioning_search``); "fixed": they stay where they are
+    positioning: str = "triangle"
     #: "ball-aware" (no opponent reaches the ball's path before the ball), "region" (the paper's
     #: literal test: the pass line lies in our dominant region), or "both"; see docs/plays.md for
     #: why the default is the ball-aware one (with an opponent on A-C the literal test rejects
