@@ -4,7 +4,8 @@ A situation: A holds the ball somewhere between our half and the front of theirs
 stand anywhere on the field (our half or theirs), a goalkeeper stands in front of the goal we
 attack and one or two field opponents stand between the ball and that goal. The same drawn
 positions can be played against two defences (``DEFENCES``): ``stationary`` (the paper's
-still goalkeeper and still field robots) and ``active`` (an active goalkeeper and interceptors).
+still goalkeeper and still field robots) and ``active`` (an active goalkeeper, the first field
+opponent an interceptor, any other one still).
 
 Everything is drawn from one ``numpy.random.Generator``; nothing is taken from the shipped
 arrangements. ``draw_situation`` rejects draws in which robots overlap, stand in a defence
@@ -30,7 +31,9 @@ from ..scenario import OpponentSpec, Placement, Scenario, Speeds, validate
 from .arrangement import check_lines_clear
 
 DEFENCES = ("stationary", "active")  #: the two defences a situation is played against
-KINDS = {"stationary": ("stationary-goalie", "stationary"), "active": ("active-goalie", "interceptor")}
+#: (keeper, the first field opponent, the others): ``active`` is an active keeper and one interceptor
+KINDS = {"stationary": ("stationary-goalie", "stationary", "stationary"),
+         "active": ("active-goalie", "interceptor", "stationary")}
 MAX_DRAWS = 200  #: rejected draws before giving up (a clear error)
 
 
@@ -130,9 +133,9 @@ def situation_scenario(sit: Situation, defence: str, *, name: str, seed: int, po
     """
     if defence not in DEFENCES:
         raise ConfigError(f"defence must be one of {list(DEFENCES)}, got {defence!r}")
-    keeper_kind, field_kind = KINDS[defence]
+    keeper_kind, first_kind, other_kind = KINDS[defence]
     opps = (OpponentSpec(keeper_kind, Placement(*sit.keeper)),) + tuple(
-        OpponentSpec(field_kind, Placement(*p)) for p in sit.field_opponents)
+        OpponentSpec(first_kind if i == 0 else other_kind, Placement(*p)) for i, p in enumerate(sit.field_opponents))
     ps, rs = speeds if speeds is not None else (float(np.mean(spec.pass_speeds)), float(np.mean(spec.redirect_speeds)))
     s = Scenario(name=name, description=f"random situation ({defence} defence)", field_name=spec.field,
                  profile=spec.profile, opponent_profile=spec.profile, speed_limit=spec.speed_limit, vision=spec.vision,

@@ -13,9 +13,13 @@ from pathlib import Path
 
 import numpy as np
 
+from .. import __version__
 from ..scenario import Scenario
+from .journal import code_hash
+from .results import document, write_json
 from .single_trials import run_single_trials
 from .situations_positioning import SituationSpec, training_scenario
+from .success_fit import fit, nan_free, plot_reliability
 
 DATA_DIR = "success"
 TRIALS_FILE = "trials.jsonl"
@@ -31,5 +35,33 @@ def training_scenarios(n: int, seed: int, spec: SituationSpec = SituationSpec())
 def collect(out: str | Path, n: int, seed: int, *, workers: int = 1, backend: str = "local",
             progress: bool = False) -> tuple[list[dict], int]:
     """Run (or resume) the ``n`` training trials of ``seed``; (records, errors)."""
-    path = Path(out) / DATA_DIR / f"trials-seed{seed}.jsonl"
-    return run_single_trials(training_scenarios(n, seed), path, workers=workers, backend=backend, progress=progress)
+    return run_single_trials(training_scenarios(n, seed), trials_path(out, seed), workers=workers, backend=backend,
+                             progress=progress)
+
+
+def trials_path(out: str | Path, seed: int) -> Path:
+    return Path(out) / DATA_DIR / f"trials-seed{seed}.jsonl"
+
+
+def make_model(out: str | Path, n: int, seed: int, *, workers: int = 1, backend: str = "local",
+               progress: bool = False, model_out: str | Path | None = None) -> dict:
+    """Collect (or resume) the trials, fit the model, write it and its report.
+
+    Writes ``<out>/success/success_model.json`` (and ``model_out`` too, e.g. the package's
+    ``data/success_model.json``), ``<out>/success/report.json`` and ``<out>/success/reliability.png``.
+    """
+    records, errors = collect(out, n, seed, workers=workers, backend=backend, progress=progress)
+    doc = document([], workers=workers, backend=backend)
+    meta = {"command": doc["command"], "date": doc["date"], "sslcombo": __version__, "trials": len(records),
+            "trials_requested": n, "errors": errors, "seed": seed, "data": str(trials_path(out, seed)),
+            "code": sorted({r.get("code") for r in records if r.get("code")}), "model_code": code_hash()}
+    model, reports = fit(records, meta=meta)
+    d = Path(out) / DATA_DIR
+    write_json(nan_free(model.to_dict()), d / "success_model.json")
+    if model_out is not None:
+        write_json(nan_free(model.to_dict()), model_out)
+    report = nan_free({"format": "sslcombo-success-report", "meta": meta, "plays": reports})
+    write_json(report, d / "report.json")
+    plot_reliability(reports, d / "reliability.png",
+                     f"success model on held-out trials (seed {seed}, {len(records)} trials)")
+    return report

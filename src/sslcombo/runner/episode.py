@@ -14,7 +14,8 @@ The AIs never see it: they are built from the nominal models only, as a team sta
 has measured its robots.
 
 Randomness: one ``np.random.default_rng(seed)`` spawned into independent child generators, one
-each for the simulator (kick errors, vision noise) and the start jitter; the plant has its own
+each for the simulator (kick errors, vision noise), the start jitter and our AI's positioning
+search (``positioning = "search"``: the candidates it draws); the plant has its own
 seed (``plant_seed``). Same scenario, seed and plant seed, same episode, bit for bit.
 """
 
@@ -128,7 +129,7 @@ def build(s: Scenario, seed: int, plant_seed: int | None = None) -> EpisodeSetup
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
         raise ConfigError(f"episode seed must be an integer, got {seed!r}")
     root = np.random.default_rng(int(seed))
-    sim_rng, jitter_rng = root.spawn(2)
+    sim_rng, jitter_rng, ai_rng = root.spawn(3)  # the first two as with spawn(2): earlier episodes unchanged
     fld = s.field
     plant_seed = int(seed) if plant_seed is None else plant_seed
     # What the AIs believe: the nominal models, as a team knows them before it measures anything;
@@ -157,7 +158,7 @@ def build(s: Scenario, seed: int, plant_seed: int | None = None) -> EpisodeSetup
     blue_wm = WorldModel(fld, ball, our_team="blue", attack_positive_x=True, response=response)
     roles = {r: ROLE_IDS[r] for r in s.attackers}
     team = TeamAI(fld, ours, ball, team="blue", params=play_params(s), roles=roles, redirect=redirect, dt=CONTROL_DT,
-                  actuation=actuation)
+                  actuation=actuation, rng=ai_rng)
     opponents = OpponentTeam(fld, theirs, nominal_ball, [o.kind for o in s.opponents],
                              [(p.x, p.y) for p in poses.opponents], team="yellow", world_attacks_positive_x=False,
                              dt=CONTROL_DT)

@@ -14,7 +14,11 @@ The tests are the plays' applicability conditions (``ShootPlay.applicable``: a s
 ``DirectPlay.applicable``: the pass test and a feasible one-touch shot;
 ``OneTwoThreePlay.applicable``: B's vertex with both lines passing); the selector asks them in
 the procedure's order. A forced play (``PlayParams.play``) skips the tests that would choose another play, and
-``positioning="fixed"`` keeps C and B where they stand (the spots are their positions). Every
+``positioning="fixed"`` keeps C and B where they stand (the spots are their positions);
+``positioning="search"`` replaces the open-space and vertex rules by the real-time search
+(``SearchSetupPlay``: B and C move to the searched spots, re-searched every frame), then starts
+the 1-2-3 shoot or the direct pass (the one with the higher predicted success when the play is
+"auto") with the searched spots and kick speeds; the dominant-region tests are not asked. Every
 decision is logged as a ``Decision`` (``Selector.decisions``), with the judgements it rests on.
 The judgements run only here, at decision points, never per tick.
 """
@@ -23,7 +27,7 @@ from __future__ import annotations
 
 import enum
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -32,7 +36,10 @@ from . import evaluation as ev
 from .play import Play, PlayStatus
 from .plays.attack import DirectPlay, OneTwoThreePlay, ShootPlay
 from .plays.common import PlayContext
+from .plays.search_setup import SearchSetupPlay
 from .plays.support import OpenSpacePlay
+from .positioning_search import PositioningSearch
+from .success_model import load_success_model
 
 IN_PLACE = 0.1  #: [m] C closer than this to its spot needs no open-space move
 BALL_AT_REST = 0.2  #: [m/s] the procedure starts only with the ball (nearly) at rest
@@ -41,6 +48,7 @@ BALL_AT_REST = 0.2  #: [m/s] the procedure starts only with the ball (nearly) at
 class Phase(enum.Enum):
     SELECT = "select"  #: choose what to do with the ball at A
     OPEN_SPACE = "open-space"  #: C moves to its open spot
+    SEARCHED = "searched"  #: B and C stand on the searched spots: start the searched play
     RUN = "run"  #: an attacking play runs
     WAIT = "wait"  #: every spot failed; wait, then select again
     DONE = "done"  #: the attack is over (shot away or ball lost); wait for the ball to come to rest
@@ -77,8 +85,12 @@ def _xy(p) -> tuple[float, float]:
 class Selector:
     """Chooses the next play whenever none is running (see the module docstring)."""
 
-    def __init__(self, ctx: PlayContext, roles: dict | None = None) -> None:
+    def __init__(self, ctx: PlayContext, roles: dict | None = None, rng: np.random.Generator | None = None) -> None:
         self.ctx = ctx
+        #: the real-time search (``positioning="search"``), drawing its candidates from ``rng``
+        self.search = (PositioningSearch(load_success_model(), ctx.params, rng if rng is not None else np.random.default_rng(0))
+                       if ctx.params.positioning == "search" else None)
+        self._searched = None
         self.fixed_roles = dict(roles) if roles else None
         self.phase = Phase.SELECT
         self.decisions: list[Decision] = []
@@ -132,6 +144,8 @@ class Selector:
             self.phase, self.tried = Phase.SELECT, []
         if self.phase is Phase.OPEN_SPACE:  # C is in place: the dominant region decides
             return self._decide(world)
+        if self.phase is Phase.SEARCHED:
+            return self._start_searched(world)
         if self.phase is not Phase.SELECT or not self._ball_ready(world):
             return None
         roles = self._pick_roles(world)
@@ -149,6 +163,8 @@ class Selector:
             self._log(world, "wait", "no robot for C")
             return self._wait(world)
         c = world.our(roles["C"])
+        if p.positioning == "search":
+            return self._start_search(world)
         if p.positioning == "fixed":
             spot = np.asarray(c.pos, dtype=float).copy()
         else:
@@ -197,6 +213,39 @@ class Selector:
         reason = "forced" if forced else f"{why}; {play.why}"
         return self._start(world, play, "123", reason, c_spot=_xy(spot), b_spot=_xy(play.b_spot), judgements=extra)
 
+    def _start_search(self, world: WorldState) -> Play:
+        """B and C to the searched spots (``SearchSetupPlay``); the plays the search may choose."""
+        p = self.ctx.params
+        has_b = "B" in self.roles
+        plays = {"123": ("123",), "direct-pass": ("direct-pass",)}.get(p.play, ("123", "direct-pass") if has_b
+                                                                       else ("direct-pass",))
+        if plays == ("123",) and not has_b:
+            self._log(world, "wait", "no robot for B")
+            return self._wait(world)
+        self.search.reset()
+        setup = SearchSetupPlay(self.ctx, self.search, self.roles, plays)
+        self.phase = Phase.SELECT
+        return self._start(world, setup, "search", f"B and C to the searched spots ({'/'.join(plays)})",
+                           keep_phase=True)
+
+    def _start_searched(self, world: WorldState) -> Play | None:
+        """The searched play, with the searched spots and kick speeds."""
+        ch = self._searched
+        self.phase = Phase.SELECT
+        p = self.ctx.params
+        ctx = replace(self.ctx, params=replace(p, pass_speed=ch.pass_speed,
+                                               redirect_speed=ch.redirect_speed if ch.redirect_speed is not None
+                                               else p.redirect_speed))
+        self.c_spot = ch.c
+        judgements = {"search": ch.to_dict()}
+        if ch.play == "123":
+            play = OneTwoThreePlay(ctx, ch.b, ch.c, self.roles, require_safe=False)
+            play.applicable(world)
+            return self._start(world, play, "123", f"searched: P(success) {ch.p:.2f}", c_spot=_xy(ch.c),
+                               b_spot=_xy(ch.b), judgements=judgements)
+        return self._start(world, DirectPlay(ctx, ch.c, self.roles), "direct-pass", f"searched: P(success) {ch.p:.2f}",
+                           c_spot=_xy(ch.c), judgements=judgements)
+
     def _start(self, world: WorldState, play: Play, branch: str, reason: str, keep_phase: bool = False,
                **kw) -> Play:
         self._log(world, branch, reason, **kw)
@@ -219,6 +268,14 @@ class Selector:
 
     def _after(self, world: WorldState, play: Play) -> None:
         """Bookkeeping when ``play`` ended."""
+        if isinstance(play, SearchSetupPlay):
+            if play.status is PlayStatus.SUCCEEDED and play.choice is not None:
+                self._searched = play.choice
+                self.phase = Phase.SEARCHED
+            else:
+                self._log(world, "reschedule", f"the searched set-up did not finish ({play.reason})")
+                self._wait(world)
+            return
         if isinstance(play, OpenSpacePlay):
             if play.status is PlayStatus.SUCCEEDED:
                 self.phase = Phase.OPEN_SPACE

@@ -57,11 +57,12 @@ class TeamAI:
     def __init__(self, field, profile: RobotProfile, ball: TwoPhaseBall, team: str = "blue", *,
                  params: PlayParams = PlayParams(), roles: dict | None = None,
                  redirect: RedirectModel = RedirectModel(), dt: float = 0.01,
-                 opponent_profile: RobotProfile | None = None, actuation: Actuation | None = None) -> None:
+                 opponent_profile: RobotProfile | None = None, actuation: Actuation | None = None,
+                 rng=None) -> None:
         self.field = field
         self.team = team
         self.ctx = PlayContext(SkillContext(profile, ball, team, dt, redirect), params, opponent_profile)
-        self.selector = Selector(self.ctx, roles)
+        self.selector = Selector(self.ctx, roles, rng)  # rng: the positioning search's candidates
         self.fixed_roles = dict(roles) if roles else None
         self.play: Play | None = None
         self.assignment: dict[str, int] = {}

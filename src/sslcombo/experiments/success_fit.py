@@ -1,0 +1,192 @@
+"""Fitting the success model on the Monte Carlo trials, and how well it is calibrated.
+
+``trial_features`` computes, from a journaled trial's scenario config, the features the AI would
+compute at the play's start (``stp.success_features``: the ball at A's kicker, B and C where they
+stand, the opponents where they start, the nominal ball and our robot profile as the AI assumes
+it for the opponents too). ``fit`` splits the trials by index (the last ``holdout`` share is held
+out), fits one logistic regression per play (scikit-learn, on standardised features and squares)
+on the rest, and scores the held-out trials: Brier score beside a constant-rate baseline (the
+training trials' success rate), log loss, and reliability bins with Wilson intervals;
+``plot_reliability`` draws them.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..errors import ConfigError
+from ..geometry.field import load_field
+from ..profiles import load_robot_profile
+from ..runner.setup import BALL_GAP
+from ..stp.success_features import Scene, features_123, features_direct
+from ..stp.success_model import PLAY_FEATURES, PlayModel, SuccessModel
+from ..world.ball_model import load_ball
+from .stats import wilson
+
+#: raw features whose square is a further column (success peaks at middling angles and lengths)
+SQUARES = {"123": ("redirect_angle", "turn_c", "leg_ab", "leg_bc"), "direct-pass": ("turn_c", "leg_ac")}
+HOLDOUT = 0.25  #: share of the trials (the last by index) held out
+REGULARISATION = 1.0  #: scikit-learn's C (inverse L2 strength) on standardised columns
+BINS = 5  #: reliability bins (equal width in predicted probability)
+
+
+def scene_of(cfg: dict) -> tuple[Scene, np.ndarray]:
+    """(the rating scene, the ball at A's kicker [m]) of a scenario config (``Scenario.to_dict``)."""
+    fld = load_field(cfg["field"])
+    ours = load_robot_profile(cfg["profile"]).limited(cfg["speed_limit"])
+    ball = load_ball()
+    opp = np.array([o["start"][:2] for o in cfg["opponents"]], dtype=float).reshape(-1, 2)
+    scene = Scene(fld, opp, ball, ours, ours, cfg["speeds"]["shot"])
+    att = {k: np.array(v[:2], dtype=float) for k, v in cfg["attackers"].items()}
+    target = att["B"] if cfg["play"] == "123" else att["C"]
+    u = target - att["A"]
+    u = u / max(float(np.hypot(*u)), 1e-9)
+    return scene, att["A"] + (ours.kicker_offset + ball.radius + BALL_GAP) * u
+
+
+def trial_features(rec: dict) -> tuple[str, np.ndarray, int]:
+    """(play, raw features, 1 for a success) of one journaled trial."""
+    cfg = rec["config"]
+    scene, a = scene_of(cfg)
+    att = cfg["attackers"]
+    sp = cfg["speeds"]
+    if cfg["play"] == "123":
+        f = features_123(scene, a, att["B"][:2], att["C"][:2], sp["pass"], sp["redirect"])[0]
+    elif cfg["play"] == "direct-pass":
+        f = features_direct(scene, a, att["C"][:2], sp["pass"])[0]
+    else:
+        raise ConfigError(f"trial {rec.get('name')!r}: the success model covers the plays 123 and direct-pass, "
+                          f"got {cfg['play']!r}")
+    return cfg["play"], f, int(rec["cls"] == "success")
+
+
+def dataset(records) -> dict:
+    """{play: (X raw (N, F), y (N,), names (N,))}, in the records' order."""
+    rows: dict[str, list] = {p: [] for p in PLAY_FEATURES}
+    for r in records:
+        play, f, y = trial_features(r)
+        rows[play].append((f, y, r["name"]))
+    out = {}
+    for p, rs in rows.items():
+        if rs:
+            out[p] = (np.array([x[0] for x in rs]), np.array([x[1] for x in rs]), [x[2] for x in rs])
+    return out
+
+
+def brier(p: np.ndarray, y: np.ndarray) -> float:
+    return float(np.mean((np.asarray(p) - np.asarray(y)) ** 2))
+
+
+def log_loss(p: np.ndarray, y: np.ndarray) -> float:
+    p = np.clip(np.asarray(p, dtype=float), 1e-6, 1 - 1e-6)
+    return float(-np.mean(y * np.log(p) + (1 - y) * np.log(1 - p)))
+
+
+def reliability(p: np.ndarray, y: np.ndarray, bins: int = BINS) -> list[dict]:
+    """Equal-width bins of predicted probability: mean predicted, measured rate, Wilson CI, count."""
+    edges = np.linspace(0.0, 1.0, bins + 1)
+    out = []
+    for i in range(bins):
+        m = (p >= edges[i]) & ((p < edges[i + 1]) if i < bins - 1 else (p <= 1.0))
+        n = int(m.sum())
+        if n == 0:
+            continue
+        k = int(y[m].sum())
+        out.append({"lo": float(edges[i]), "hi": float(edges[i + 1]), "n": n, "success": k,
+                    "predicted": float(p[m].mean()), "measured": k / n, "ci95": list(wilson(k, n))})
+    return out
+
+
+def fit_play(play: str, X: np.ndarray, y: np.ndarray, holdout: float = HOLDOUT) -> tuple[PlayModel, dict]:
+    """Fit one play on the first (1 - holdout) trials; score the rest."""
+    from sklearn.linear_model import LogisticRegression  # the fit only: the AI evaluates with numpy
+
+    n = X.shape[0]
+    n_test = int(round(holdout * n))
+    n_train = n - n_test
+    if n_train < 20 or n_test < 10:
+        raise ConfigError(f"success model ({play}): {n} trials are too few (need >= 20 to fit and >= 10 held out)")
+    if len(set(y[:n_train].tolist())) < 2:
+        raise ConfigError(f"success model ({play}): the training trials are all {'successes' if y[0] else 'failures'}; "
+                          f"run more trials")
+    raw_names = PLAY_FEATURES[play]
+    idx = [raw_names.index(s) for s in SQUARES[play]]
+    D = np.concatenate([X, X[:, idx] ** 2], axis=1)
+    mean = D[:n_train].mean(axis=0)
+    scale = D[:n_train].std(axis=0)
+    scale = np.where(scale > 1e-9, scale, 1.0)
+    Z = (D - mean) / scale
+    lr = LogisticRegression(C=REGULARISATION, max_iter=5000)
+    lr.fit(Z[:n_train], y[:n_train])
+    model = PlayModel(play, SQUARES[play], mean, scale, lr.coef_[0].astype(float), float(lr.intercept_[0]))
+    p_test = model.predict(X[n_train:])
+    y_test = y[n_train:]
+    base = float(y[:n_train].mean())
+    report = {
+        "trials": n, "train": n_train, "held_out": n_test,
+        "train_success_rate": base, "held_out_success_rate": float(y_test.mean()),
+        "brier": brier(p_test, y_test), "brier_constant": brier(np.full(n_test, base), y_test),
+        "log_loss": log_loss(p_test, y_test), "log_loss_constant": log_loss(np.full(n_test, base), y_test),
+        "reliability": reliability(p_test, y_test),
+        "coefficients": dict(zip(model.columns, map(float, model.coef))),
+    }
+    report["brier_skill"] = 1.0 - report["brier"] / report["brier_constant"] if report["brier_constant"] > 0 else None
+    return model, report
+
+
+def fit(records, holdout: float = HOLDOUT, meta: dict | None = None) -> tuple[SuccessModel, dict]:
+    """Both plays' models and their held-out reports."""
+    data = dataset(records)
+    plays, reports = {}, {}
+    for play in PLAY_FEATURES:
+        if play not in data:
+            raise ConfigError(f"no trials of the play {play!r} to fit the success model on")
+        X, y, _ = data[play]
+        plays[play], reports[play] = fit_play(play, X, y, holdout)
+    m = {**(meta or {}), "held_out": {k: {kk: v for kk, v in r.items() if kk != "coefficients"}
+                                      for k, r in reports.items()}}
+    return SuccessModel(plays, m), reports
+
+
+def plot_reliability(reports: dict, path, title: str) -> None:
+    """Reliability diagram of the held-out trials, one panel per play."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, len(reports), figsize=(5.2 * len(reports), 4.8), squeeze=False)
+    for ax, (play, r) in zip(axes[0], reports.items()):
+        ax.plot([0, 1], [0, 1], color="0.6", lw=1, ls="--", label="perfect calibration")
+        for b in r["reliability"]:
+            lo, hi = b["ci95"]
+            ax.errorbar(b["predicted"], b["measured"], yerr=[[b["measured"] - lo], [hi - b["measured"]]],
+                        fmt="o", color="tab:blue", capsize=3)
+            ax.annotate(f"n={b['n']}", (b["predicted"], b["measured"]), textcoords="offset points", xytext=(6, -10),
+                        fontsize=8)
+        ax.axhline(r["train_success_rate"], color="tab:orange", lw=1, label="constant rate (training trials)")
+        ax.set_xlim(0, 1)
+        ax.set_ylim(-0.02, 1.02)
+        ax.set_xlabel("predicted P(success)")
+        ax.set_ylabel("measured success rate (95 % Wilson CI)")
+        name = "1-2-3 shoot" if play == "123" else "direct pass"
+        ax.set_title(f"{name}: {r['held_out']} held-out trials\nBrier {r['brier']:.3f} "
+                     f"(constant rate {r['brier_constant']:.3f})", fontsize=10)
+        ax.legend(loc="upper left", fontsize=8)
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def nan_free(doc):
+    """``doc`` with non-finite floats as None (JSON without NaN)."""
+    if isinstance(doc, dict):
+        return {k: nan_free(v) for k, v in doc.items()}
+    if isinstance(doc, (list, tuple)):
+        return [nan_free(v) for v in doc]
+    if isinstance(doc, float) and not math.isfinite(doc):
+        return None
+    return doc

@@ -1,0 +1,316 @@
+"""The success model's features of a 1-2-3 shoot or a direct pass, for many candidates at once.
+
+What the AI can compute from its world state before a play starts (our frame, we attack +x):
+where the ball is (A), where B and C would stand, the kick speeds, the opponents' positions and
+the nominal (or calibrated) ball and robot figures. One compiled kernel rates a whole batch of
+candidates (``features_123``, ``features_direct``); the real-time search calls it thousands of
+times per frame, and the training data calls it once per trial, so that the model is fitted on
+exactly what it is evaluated on.
+
+Features of the 1-2-3 shoot (``FEATURES_123``), angles [rad], lengths [m], speeds [m/s], times [s]:
+
+- ``redirect_angle``: the angle at B between B->A and B->C (0: straight back, pi: straight on);
+- ``turn_c``: the angle at C between C->B (where the ball comes from) and C->aim;
+- ``leg_ab``, ``leg_bc``: the pass lengths; ``v_b``, ``v_c``: the two-phase ball's speed on
+  arrival at B (A's kick) and at C (B's kick, taken as a fresh kick of the redirect speed);
+- ``margin_ab``, ``margin_bc``: the ball-aware time margin along each leg: over points of the
+  ball's path, the least (time any opponent needs to get within reach of the point) minus (time
+  the ball needs to get there, counted from A's kick); clipped to +-``MARGIN_CAP``;
+- ``open_angle``: the widest open interval of the goal mouth seen from C (opponents as discs);
+- ``keeper_margin``: the same margin along C's shot to the middle of that interval;
+- ``shot_distance``: C to that aim point; ``t_ball``: the ball's time from A's kick to C.
+
+The direct pass (``FEATURES_DIRECT``) has the same with A->C as its one leg: ``turn_c`` (from
+A), ``leg_ac``, ``v_c``, ``margin_ac``, ``open_angle``, ``keeper_margin``, ``shot_distance``,
+``t_ball``.
+
+Opponents are taken at rest at their observed positions (an opponent's acceleration, braking
+and top speed from the profile the analysis assumes); their velocities are ignored: before a
+play the defenders hold their spots, and a margin of a moving opponent would change every frame.
+The kernel's ball time is the two-phase law of ``world.ball_model`` (tested equal to it); it is
+written out here because numba's cache only notices changes to the file it compiles.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba as nb
+import numpy as np
+
+FEATURES_123 = ("redirect_angle", "turn_c", "leg_ab", "leg_bc", "v_b", "v_c", "margin_ab", "margin_bc",
+                "open_angle", "keeper_margin", "shot_distance", "t_ball")
+FEATURES_DIRECT = ("turn_c", "leg_ac", "v_c", "margin_ac", "open_angle", "keeper_margin", "shot_distance", "t_ball")
+MARGIN_CAP = 1.0  #: [s] margins are clipped to +- this (beyond it a pass is as safe / as lost as it gets)
+SAMPLES = 6  #: points per leg at which the margin is taken
+_INF = 1e9
+#: fast-math flags without nnan/ninf (as ``analysis``'s kernels)
+FAST = {"nsz", "arcp", "contract", "afn", "reassoc"}
+
+
+@nb.njit(cache=True, fastmath=FAST, error_model="numpy", inline="always")
+def _ball_time(v, sw, acc_slide, acc_roll, d):
+    """[s] the two-phase ball's time over ``d`` [m] from kick speed ``v`` (switch at ``sw``); _INF if it stops."""
+    v1 = min(v, sw)
+    ds = (v * v - v1 * v1) / (2.0 * acc_slide)
+    if d <= ds:
+        return 2.0 * d / (v + math.sqrt(max(v * v - 2.0 * acc_slide * d, 0.0)))
+    disc = v1 * v1 - 2.0 * acc_roll * (d - ds)
+    if disc < 0.0:
+        return _INF
+    return (v - v1) / acc_slide + 2.0 * (d - ds) / (v1 + math.sqrt(disc))
+
+
+@nb.njit(cache=True, fastmath=FAST, error_model="numpy", inline="always")
+def _ball_speed(v, sw, acc_slide, acc_roll, d):
+    v1 = min(v, sw)
+    ds = (v * v - v1 * v1) / (2.0 * acc_slide)
+    if d <= ds:
+        return math.sqrt(max(v * v - 2.0 * acc_slide * d, 0.0))
+    return math.sqrt(max(v1 * v1 - 2.0 * acc_roll * (d - ds), 0.0))
+
+
+@nb.njit(cache=True, fastmath=FAST, error_model="numpy", inline="always")
+def _robot_time(d, acc, vmax):
+    """[s] from rest over ``d`` [m] with acceleration ``acc`` and top speed ``vmax`` (no stop at the end)."""
+    if d <= 0.0:
+        return 0.0
+    d_acc = vmax * vmax / (2.0 * acc)
+    if d <= d_acc:
+        return math.sqrt(2.0 * d / acc)
+    return vmax / acc + (d - d_acc) / vmax
+
+
+@nb.njit(cache=True, fastmath=FAST, error_model="numpy")
+def _leg_margin_raw(sx, sy, ex, ey, v, ball, opp, rob, tbuf):
+    """Least opponent-minus-ball time [s] along start->end for a ball kicked at ``v`` at time 0
+    (unclipped; a later kick at t0 has the margin ``raw - t0``); ``tbuf``: scratch of SAMPLES."""
+    dx, dy = ex - sx, ey - sy
+    L = math.sqrt(dx * dx + dy * dy)
+    if L < 1e-6:
+        return MARGIN_CAP
+    acc_slide, acc_roll, k_switch = ball[0], ball[1], ball[2]
+    sw = k_switch * v
+    reach, acc, vmax, stop = rob[0], rob[1], rob[2], rob[3]
+    ux, uy = dx / L, dy / L
+    end = max(L - stop, 0.5 * L)  # the receiver's own body covers the last part
+    for k in range(SAMPLES):
+        tbuf[k] = _ball_time(v, sw, acc_slide, acc_roll, end * (k + 1.0) / SAMPLES)
+    t_end = tbuf[SAMPLES - 1]
+    best = _INF
+    for j in range(opp.shape[0]):
+        # bound: no point of the leg is nearer than the segment distance, none is reached later by the ball
+        qx, qy = opp[j, 0] - sx, opp[j, 1] - sy
+        along = min(max(qx * ux + qy * uy, 0.0), end)
+        gx, gy = qx - along * ux, qy - along * uy
+        if _robot_time(math.sqrt(gx * gx + gy * gy) - reach, acc, vmax) - t_end >= best:
+            continue
+        for k in range(SAMPLES):
+            s = end * (k + 1.0) / SAMPLES
+            ox, oy = qx - ux * s, qy - uy * s
+            m = _robot_time(math.sqrt(ox * ox + oy * oy) - reach, acc, vmax) - tbuf[k]
+            if m < best:
+                best = m
+    return best
+
+
+@nb.njit(cache=True, fastmath=FAST, error_model="numpy", inline="always")
+def _clip(m):
+    return min(max(m, -MARGIN_CAP), MARGIN_CAP)
+
+
+@nb.njit(cache=True, fastmath=FAST, error_model="numpy")
+def _open_angle(cx, cy, goal, opp, r_obs, st, en, out):
+    """The widest open interval of the goal mouth from (cx, cy): out = (width, aim_x, aim_y);
+    ``st``, ``en``: scratch of at least len(opp)."""
+    gx, ylo, yhi = goal[0], goal[1], goal[2]
+    ref = math.atan2(0.5 * (ylo + yhi) - cy, gx - cx)
+    a1 = math.atan2(ylo - cy, gx - cx) - ref
+    a2 = math.atan2(yhi - cy, gx - cx) - ref
+    lo, hi = min(a1, a2), max(a1, a2)
+    m = 0
+    gd = math.sqrt((gx - cx) ** 2 + (0.5 * (ylo + yhi) - cy) ** 2)
+    for j in range(opp.shape[0]):
+        ox, oy = opp[j, 0] - cx, opp[j, 1] - cy
+        d = math.sqrt(ox * ox + oy * oy)
+        if d >= gd + r_obs or d < 1e-9:
+            continue
+        half = math.asin(min(r_obs / d, 1.0))
+        a = math.atan2(oy, ox) - ref
+        a = (a + math.pi) % (2.0 * math.pi) - math.pi
+        if abs(a) > 0.5 * math.pi + half:
+            continue
+        s, e = max(a - half, lo), min(a + half, hi)
+        if e <= s:
+            continue
+        i = m  # insertion sort by start
+        while i > 0 and st[i - 1] > s:
+            st[i] = st[i - 1]
+            en[i] = en[i - 1]
+            i -= 1
+        st[i] = s
+        en[i] = e
+        m += 1
+    best_w, best_mid = 0.0, 0.0
+    cur = lo
+    for i in range(m + 1):
+        nxt = hi if i == m else st[i]
+        if nxt - cur > best_w:
+            best_w, best_mid = nxt - cur, 0.5 * (cur + nxt)
+        if i < m and en[i] > cur:
+            cur = en[i]
+    ang = best_mid + ref
+    c = math.cos(ang)
+    out[0] = best_w
+    out[1] = gx
+    out[2] = cy + (gx - cx) * math.sin(ang) / c if c > 1e-9 else 0.5 * (ylo + yhi)
+
+
+@nb.njit(cache=True, fastmath=FAST, error_model="numpy", inline="always")
+def _angle_at(px, py, qx, qy, rx, ry):
+    """[rad] angle at p between p->q and p->r."""
+    ax, ay, bx, by = qx - px, qy - py, rx - px, ry - py
+    return abs(math.atan2(ax * by - ay * bx, ax * bx + ay * by))
+
+
+@nb.njit(cache=True, fastmath=FAST, error_model="numpy")
+def _shots(C, shot_speed, goal, opp, r_obs, ball, rob, out):
+    """Per spot of C: (open angle, aim x, aim y, raw keeper margin, shot distance)."""
+    st = np.empty(opp.shape[0] + 1)
+    en = np.empty(opp.shape[0] + 1)
+    tmp = np.empty(3)
+    tbuf = np.empty(SAMPLES)
+    for i in range(C.shape[0]):
+        cx, cy = C[i, 0], C[i, 1]
+        _open_angle(cx, cy, goal, opp, r_obs, st, en, tmp)
+        out[i, 0], out[i, 1], out[i, 2] = tmp[0], tmp[1], tmp[2]
+        out[i, 3] = _leg_margin_raw(cx, cy, tmp[1], tmp[2], shot_speed, ball, opp, rob, tbuf)
+        out[i, 4] = math.sqrt((tmp[1] - cx) ** 2 + (tmp[2] - cy) ** 2)
+
+
+@nb.njit(cache=True, fastmath=FAST, error_model="numpy")
+def _kernel_123(a, B, C, ib, ic, ivp, ivr, VP, VR, shots, ball, opp, rob, out):
+    tbuf = np.empty(SAMPLES)
+    # the first leg depends on B's spot and A's kick speed only: one margin per pair of them
+    mab = np.full((B.shape[0], VP.shape[0]), np.nan)
+    for n in range(ib.shape[0]):
+        i, j = ib[n], ic[n]
+        vp, vr = VP[ivp[n]], VR[ivr[n]]
+        bx, by, cx, cy = B[i, 0], B[i, 1], C[j, 0], C[j, 1]
+        lab = math.sqrt((bx - a[0]) ** 2 + (by - a[1]) ** 2)
+        lbc = math.sqrt((cx - bx) ** 2 + (cy - by) ** 2)
+        sw_p, sw_r = ball[2] * vp, ball[2] * vr
+        t_ab = min(_ball_time(vp, sw_p, ball[0], ball[1], lab), 10.0)
+        t_c = min(t_ab + _ball_time(vr, sw_r, ball[0], ball[1], lbc), 10.0)
+        m = mab[i, ivp[n]]
+        if m != m:  # not yet computed (nan)
+            m = _clip(_leg_margin_raw(a[0], a[1], bx, by, vp, ball, opp, rob, tbuf))
+            mab[i, ivp[n]] = m
+        out[n, 0] = _angle_at(bx, by, a[0], a[1], cx, cy)
+        out[n, 1] = _angle_at(cx, cy, bx, by, shots[j, 1], shots[j, 2])
+        out[n, 2] = lab
+        out[n, 3] = lbc
+        out[n, 4] = _ball_speed(vp, sw_p, ball[0], ball[1], lab)
+        out[n, 5] = _ball_speed(vr, sw_r, ball[0], ball[1], lbc)
+        out[n, 6] = m
+        out[n, 7] = _clip(_leg_margin_raw(bx, by, cx, cy, vr, ball, opp, rob, tbuf) - t_ab)
+        out[n, 8] = shots[j, 0]
+        out[n, 9] = _clip(shots[j, 3] - t_c)
+        out[n, 10] = shots[j, 4]
+        out[n, 11] = t_c
+
+
+@nb.njit(cache=True, fastmath=FAST, error_model="numpy")
+def _kernel_direct(a, C, ic, vp, shots, ball, opp, rob, out):
+    tbuf = np.empty(SAMPLES)
+    for n in range(ic.shape[0]):
+        j = ic[n]
+        cx, cy = C[j, 0], C[j, 1]
+        lac = math.sqrt((cx - a[0]) ** 2 + (cy - a[1]) ** 2)
+        sw = ball[2] * vp[n]
+        t_c = min(_ball_time(vp[n], sw, ball[0], ball[1], lac), 10.0)
+        out[n, 0] = _angle_at(cx, cy, a[0], a[1], shots[j, 1], shots[j, 2])
+        out[n, 1] = lac
+        out[n, 2] = _ball_speed(vp[n], sw, ball[0], ball[1], lac)
+        out[n, 3] = _clip(_leg_margin_raw(a[0], a[1], cx, cy, vp[n], ball, opp, rob, tbuf))
+        out[n, 4] = shots[j, 0]
+        out[n, 5] = _clip(shots[j, 3] - t_c)
+        out[n, 6] = shots[j, 4]
+        out[n, 7] = t_c
+
+
+class Scene:
+    """The fixed part of a rating: goal, opponents, ball and opponent figures, as kernel arrays."""
+
+    def __init__(self, field, opponents, ball, opponent_profile, our_profile, shot_speed: float,
+                 post_margin: float = 0.05) -> None:
+        right, left = field.their_goal_posts()
+        self.goal = np.array([field.half_length, right[1] + post_margin, left[1] - post_margin], dtype=float)
+        self.opp = np.ascontiguousarray(np.asarray(opponents, dtype=float).reshape(-1, 2))
+        self.r_obs = float(our_profile.radius + ball.radius)
+        self.ball = np.array([ball.acc_slide, ball.acc_roll, ball.k_switch], dtype=float)
+        #: reach [m], acceleration [m/s^2], top speed [m/s], receiver's stop length [m]
+        self.rob = np.array([opponent_profile.radius + ball.radius, opponent_profile.acceleration,
+                             opponent_profile.max_speed, our_profile.radius], dtype=float)
+        self.shot_speed = float(shot_speed)
+
+
+def _pts(x, n=None) -> np.ndarray:
+    p = np.ascontiguousarray(np.asarray(x, dtype=float).reshape(-1, 2))
+    return p if n is None else np.ascontiguousarray(np.broadcast_to(p, (n, 2)))
+
+
+def _speeds(v, n) -> np.ndarray:
+    return np.ascontiguousarray(np.broadcast_to(np.asarray(v, dtype=float), (n,)))
+
+
+def shot_terms(scene: Scene, c) -> np.ndarray:
+    """(M, 5) per spot of C (M, 2): open angle [rad], aim point [m] (2), raw keeper margin [s]
+    (for a shot at time 0), shot distance [m]; shared by every candidate with that spot."""
+    c = _pts(c)
+    out = np.empty((c.shape[0], 5))
+    _shots(c, scene.shot_speed, scene.goal, scene.opp, scene.r_obs, scene.ball, scene.rob, out)
+    return out
+
+
+def features_123_pairs(scene: Scene, a, b_spots, c_spots, ib, ic, ivp, ivr, pass_speeds, redirect_speeds,
+                       shots: np.ndarray | None = None) -> np.ndarray:
+    """(N, len(FEATURES_123)) for N candidates: B at ``b_spots[ib[n]]``, C at ``c_spots[ic[n]]``,
+    A's kick ``pass_speeds[ivp[n]]``, B's ``redirect_speeds[ivr[n]]`` [m/s]."""
+    b_spots, c_spots = _pts(b_spots), _pts(c_spots)
+    idx = [np.ascontiguousarray(v, dtype=np.int64) for v in (ib, ic, ivp, ivr)]
+    n = idx[0].shape[0]
+    shots = shot_terms(scene, c_spots) if shots is None else shots
+    out = np.empty((n, len(FEATURES_123)))
+    _kernel_123(np.asarray(a, dtype=float).reshape(2), b_spots, c_spots, *idx,
+                np.ascontiguousarray(pass_speeds, dtype=float).reshape(-1),
+                np.ascontiguousarray(redirect_speeds, dtype=float).reshape(-1), shots, scene.ball, scene.opp,
+                scene.rob, out)
+    return out
+
+
+def features_direct_pairs(scene: Scene, a, c_spots, ic, pass_speed, shots: np.ndarray | None = None) -> np.ndarray:
+    """(N, len(FEATURES_DIRECT)) for N candidates (``c_spots[ic[n]]``, pass speeds (N,))."""
+    c_spots = _pts(c_spots)
+    ic = np.ascontiguousarray(ic, dtype=np.int64)
+    n = ic.shape[0]
+    shots = shot_terms(scene, c_spots) if shots is None else shots
+    out = np.empty((n, len(FEATURES_DIRECT)))
+    _kernel_direct(np.asarray(a, dtype=float).reshape(2), c_spots, ic, _speeds(pass_speed, n), shots, scene.ball,
+                   scene.opp, scene.rob, out)
+    return out
+
+
+def features_123(scene: Scene, a, b, c, pass_speed, redirect_speed) -> np.ndarray:
+    """(N, len(FEATURES_123)) for N candidates (b, c (N, 2) [m]; speeds [m/s], scalars or (N,))."""
+    b = _pts(b)
+    n = b.shape[0]
+    c = _pts(c, n)
+    idx = np.arange(n)
+    return features_123_pairs(scene, a, b, c, idx, idx, idx, idx, _speeds(pass_speed, n), _speeds(redirect_speed, n))
+
+
+def features_direct(scene: Scene, a, c, pass_speed) -> np.ndarray:
+    """(N, len(FEATURES_DIRECT)) for N candidate spots of C (N, 2) [m]."""
+    c = _pts(c)
+    return features_direct_pairs(scene, a, c, np.arange(c.shape[0]), pass_speed)

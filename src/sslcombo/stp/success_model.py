@@ -1,0 +1,140 @@
+"""The success model: P(success | features) of the 1-2-3 shoot and of the direct pass, in numpy.
+
+A logistic regression per play on the features of ``stp.success_features`` and the squares of
+some of them, standardised (``(x - mean) / scale``). It is fitted offline on our own Monte Carlo
+trials (``sslcombo study success-model``, ``experiments.success_fit``) and shipped as a small JSON
+file in the package data (``data/success_model.json``): feature names, means, scales,
+coefficients, intercept, and how it was made (command, trials, seed, code hash, held-out Brier
+scores). At play time the AI evaluates it with numpy only; scikit-learn is needed for the fit.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import ConfigError
+from .success_features import FEATURES_123, FEATURES_DIRECT
+
+PLAY_FEATURES = {"123": FEATURES_123, "direct-pass": FEATURES_DIRECT}
+MODEL_FILE = "success_model.json"
+FORMAT = "sslcombo-success-model"
+
+
+@dataclass(frozen=True)
+class PlayModel:
+    """One play's logistic regression."""
+
+    play: str  #: "123" or "direct-pass"
+    squares: tuple  #: raw features whose square is a further column, in order
+    mean: np.ndarray  #: (F,) of the design columns (raw features, then squares)
+    scale: np.ndarray  #: (F,)
+    coef: np.ndarray  #: (F,)
+    intercept: float
+
+    def __post_init__(self) -> None:
+        raw = PLAY_FEATURES.get(self.play)
+        if raw is None:
+            raise ConfigError(f"success model play must be one of {list(PLAY_FEATURES)}, got {self.play!r}")
+        bad = [s for s in self.squares if s not in raw]
+        if bad:
+            raise ConfigError(f"success model ({self.play}): squares of unknown features {bad}; expected some of {list(raw)}")
+        f = len(raw) + len(self.squares)
+        for name in ("mean", "scale", "coef"):
+            v = getattr(self, name)
+            if v.shape != (f,) or not np.all(np.isfinite(v)):
+                raise ConfigError(f"success model ({self.play}): {name} must be {f} finite numbers, got shape {v.shape}")
+        if np.any(self.scale <= 0):
+            raise ConfigError(f"success model ({self.play}): scales must be > 0")
+        if not math.isfinite(self.intercept):
+            raise ConfigError(f"success model ({self.play}): intercept must be finite, got {self.intercept!r}")
+        # the standardisation folded into the weights: z = raw @ w_raw + (raw[:, sq] ** 2) @ w_sq + w0
+        w = self.coef / self.scale
+        object.__setattr__(self, "_w_raw", np.ascontiguousarray(w[:len(raw)]))
+        object.__setattr__(self, "_w_sq", np.ascontiguousarray(w[len(raw):]))
+        object.__setattr__(self, "_w0", float(self.intercept - np.sum(self.mean * w)))
+        object.__setattr__(self, "_sq_idx", np.array([raw.index(s) for s in self.squares], dtype=np.int64))
+
+    @property
+    def columns(self) -> tuple:
+        return tuple(PLAY_FEATURES[self.play]) + tuple(f"{s}^2" for s in self.squares)
+
+    def design(self, raw: np.ndarray) -> np.ndarray:
+        """The design matrix (N, F) of raw features (N, len(raw features)), unscaled."""
+        raw = np.asarray(raw, dtype=float)
+        names = PLAY_FEATURES[self.play]
+        if raw.ndim != 2 or raw.shape[1] != len(names):
+            raise ConfigError(f"success model ({self.play}) needs features of shape (N, {len(names)}), got {raw.shape}")
+        idx = [names.index(s) for s in self.squares]
+        return np.concatenate([raw, raw[:, idx] ** 2], axis=1)
+
+    def predict(self, raw: np.ndarray) -> np.ndarray:
+        """P(success) (N,) of raw features (N, len(raw features))."""
+        raw = np.asarray(raw, dtype=float)
+        names = PLAY_FEATURES[self.play]
+        if raw.ndim != 2 or raw.shape[1] != len(names):
+            raise ConfigError(f"success model ({self.play}) needs features of shape (N, {len(names)}), got {raw.shape}")
+        sq = raw[:, self._sq_idx]
+        z = raw @ self._w_raw + (sq * sq) @ self._w_sq + self._w0
+        return 1.0 / (1.0 + np.exp(-np.clip(z, -40.0, 40.0)))
+
+    def to_dict(self) -> dict:
+        return {"play": self.play, "features": list(PLAY_FEATURES[self.play]), "squares": list(self.squares),
+                "mean": self.mean.tolist(), "scale": self.scale.tolist(), "coef": self.coef.tolist(),
+                "intercept": float(self.intercept)}
+
+
+@dataclass(frozen=True)
+class SuccessModel:
+    """Both plays' models and how they were made."""
+
+    plays: dict  #: play -> PlayModel
+    meta: dict = field(default_factory=dict)  #: command, trials, seed, code hash, Brier scores
+
+    def predict(self, play: str, raw: np.ndarray) -> np.ndarray:
+        m = self.plays.get(play)
+        if m is None:
+            raise ConfigError(f"the success model has no play {play!r}; it has {sorted(self.plays)}")
+        return m.predict(raw)
+
+    def to_dict(self) -> dict:
+        return {"format": FORMAT, "version": 1, "meta": self.meta,
+                "plays": {k: m.to_dict() for k, m in self.plays.items()}}
+
+
+def from_dict(d: dict, where: str = "<dict>") -> SuccessModel:
+    """A ``SuccessModel`` from its JSON document (``SuccessModel.to_dict``)."""
+    if not isinstance(d, dict) or d.get("format") != FORMAT:
+        raise ConfigError(f"{where}: not a success model file (format {FORMAT!r} expected)")
+    plays = {}
+    for k, m in (d.get("plays") or {}).items():
+        if list(m.get("features", ())) != list(PLAY_FEATURES.get(k, ())):
+            raise ConfigError(f"{where}: play {k!r} was fitted on features {m.get('features')}, "
+                              f"this code computes {list(PLAY_FEATURES.get(k, ()))}; fit it again")
+        plays[k] = PlayModel(k, tuple(m["squares"]), np.asarray(m["mean"], dtype=float),
+                             np.asarray(m["scale"], dtype=float), np.asarray(m["coef"], dtype=float),
+                             float(m["intercept"]))
+    missing = set(PLAY_FEATURES) - set(plays)
+    if missing:
+        raise ConfigError(f"{where}: the success model lacks the plays {sorted(missing)}")
+    return SuccessModel(plays, dict(d.get("meta") or {}))
+
+
+def load_success_model(path: str | Path | None = None) -> SuccessModel:
+    """The shipped model (``data/success_model.json``), or the one in ``path``."""
+    if path is None:
+        with resources.files("sslcombo.data").joinpath(MODEL_FILE).open("r", encoding="utf-8") as fh:
+            return from_dict(json.load(fh), f"sslcombo/data/{MODEL_FILE}")
+    p = Path(path)
+    try:
+        d = json.loads(p.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise ConfigError(f"success model file {p} does not exist") from None
+    except json.JSONDecodeError as exc:
+        raise ConfigError(f"success model file {p} is not JSON: {exc}") from None
+    return from_dict(d, str(p))
