@@ -15,7 +15,7 @@ from . import __version__
 #: subcommand name -> "module:attribute" of a click command or group
 SUBCOMMANDS = {
     "demo-pass": ("sslcombo.sim.cli:demo_pass", "Simulate one pass between two robots and print what happened."),
-    "figure": ("sslcombo.analysis.cli:figure", "Draw analysis figures (dominant region) as PNG."),
+    "figure": ("sslcombo.experiments.figure_cli:figure", "Draw figures (dominant region, positioning) as PNG."),
     "reproduce": ("sslcombo.experiments.cli:reproduce", "Reproduce the paper's Table 1 (the main job)."),
     "run": ("sslcombo.experiments.cli:run", "Run any scenario file for N trials."),
     "study": ("sslcombo.experiments.cli:study", "Studies beyond the paper (2x2, angle, distance, opponents)."),

@@ -219,3 +219,54 @@ def engines_cmd(trials, workers, backend, scheduler, seed, fresh, record, progre
         be.close()
     click.echo(f"wrote {Path(out) / 'study' / 'engines.json'} and engines.md")
     _fail_on_errors(doc)
+
+
+@study.command(name="success-model")
+@click.option("--trials", type=click.IntRange(min=40), default=900, show_default=True,
+              help="Monte Carlo trials (random situations, B and C placed at random, random kick speeds).")
+@click.option("--seed", type=click.IntRange(min=0), default=1, show_default=True)
+@click.option("--workers", type=click.IntRange(min=1), default=1, show_default=True)
+@click.option("--backend", type=click.Choice(BACKENDS), default="local", show_default=True)
+@click.option("--progress/--no-progress", default=False, show_default=True)
+@click.option("--model-out", type=click.Path(dir_okay=False), default=None,
+              help="Also write the model here (e.g. src/sslcombo/data/success_model.json, the shipped one).")
+@click.option("--out", type=click.Path(file_okay=False), default="results", show_default=True,
+              help="Output directory (files go to OUT/success/).")
+@_guard
+def success_model_cmd(trials, seed, workers, backend, progress, model_out, out):
+    """Fit the success model P(success | features) of the 1-2-3 shoot and the direct pass on our trials.
+
+    Runs (or resumes) the trials into OUT/success/trials-seedS.jsonl, fits one logistic regression
+    per play on the first 75 %, scores the last 25 % (Brier score beside a constant rate) and
+    writes OUT/success/success_model.json, report.json and reliability.png.
+    """
+    from .success_data import make_model
+
+    rep = make_model(out, trials, seed, workers=workers, backend=backend, progress=progress, model_out=model_out)
+    for play, r in rep["plays"].items():
+        click.echo(f"{play}: {r['trials']} trials ({r['held_out']} held out), held-out Brier {r['brier']:.3f} "
+                   f"vs constant rate {r['brier_constant']:.3f}; success rate {100 * r['train_success_rate']:.0f} %")
+    click.echo(f"wrote {Path(out) / 'success'}/success_model.json, report.json, reliability.png")
+
+
+@study.command(name="positioning")
+@click.option("--situations", type=click.IntRange(min=2), default=60, show_default=True,
+              help="Random starting situations (each played 4 ways: 2 positionings x 2 defences).")
+@click.option("--seed", type=click.IntRange(min=0), default=2, show_default=True)
+@click.option("--workers", type=click.IntRange(min=1), default=1, show_default=True)
+@click.option("--backend", type=click.Choice(BACKENDS), default="local", show_default=True)
+@click.option("--progress/--no-progress", default=False, show_default=True)
+@click.option("--out", type=click.Path(file_okay=False), default="results", show_default=True,
+              help="Output directory (files go to OUT/study/).")
+@_guard
+def positioning_cmd(situations, seed, workers, backend, progress, out):
+    """The paper's triangle against the real-time search, from random situations, two defences."""
+    from .positioning_study import positioning_study
+
+    doc = positioning_study(out, situations, seed, workers=workers, backend=backend, progress=progress)
+    for c in doc["cells"].values():
+        click.echo(f"{c['defence']:>10} {c['positioning']:>8}: {c['count']}/{c['trials']} = {100 * c['rate']:.0f} % "
+                   f"({100 * c['ci95'][0]:.0f}-{100 * c['ci95'][1]:.0f}), xG/attempt {c['xg_per_attempt']:.2f}")
+    click.echo(f"wrote {Path(out) / 'study'}/positioning.json, .md, .png")
+    if doc["errors"]:
+        raise click.ClickException(f"{doc['errors']} trial(s) raised an error; they are retried when the command runs again")

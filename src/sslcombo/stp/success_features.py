@@ -302,10 +302,11 @@ def features_direct_pairs(scene: Scene, a, c_spots, ic, pass_speed, shots: np.nd
 
 
 def features_123(scene: Scene, a, b, c, pass_speed, redirect_speed) -> np.ndarray:
-    """(N, len(FEATURES_123)) for N candidates (b, c (N, 2) [m]; speeds [m/s], scalars or (N,))."""
-    b = _pts(b)
-    n = b.shape[0]
-    c = _pts(c, n)
+    """(N, len(FEATURES_123)) for N candidates (b, c (N, 2) or one of them (2,) [m]; speeds [m/s],
+    scalars or (N,))."""
+    b, c = _pts(b), _pts(c)
+    n = max(b.shape[0], c.shape[0])
+    b, c = _pts(b, n), _pts(c, n)
     idx = np.arange(n)
     return features_123_pairs(scene, a, b, c, idx, idx, idx, idx, _speeds(pass_speed, n), _speeds(redirect_speed, n))
 

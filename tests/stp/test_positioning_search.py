@@ -1,0 +1,138 @@
+"""The positioning search: its features, its model file, its constraints, warm start and hysteresis."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from sslcombo.errors import ConfigError
+from sslcombo.geometry.field import load_field
+from sslcombo.profiles import load_robot_profile
+from sslcombo.stp.params import PlayParams
+from sslcombo.stp.positioning_search import PositioningSearch, SearchParams
+from sslcombo.stp.skills.shot_target import best_shot
+from sslcombo.stp.success_features import FEATURES_123, FEATURES_DIRECT, MARGIN_CAP, Scene, features_123, features_direct
+from sslcombo.stp.success_model import PLAY_FEATURES, PlayModel, SuccessModel, from_dict, load_success_model
+from sslcombo.world.ball_model import load_ball
+
+FIELD = load_field("f180-2006")
+PROF = load_robot_profile("cmrd2006").limited(1.0)
+BALL = load_ball()
+SQUARES = {"123": ("redirect_angle", "leg_ab"), "direct-pass": ("leg_ac",)}
+
+
+def model(weights: dict, intercept: float = -1.0) -> SuccessModel:
+    """A hand-made model (for the search's mechanics; the shipped one is fitted on trials)."""
+    plays = {}
+    for play, names in PLAY_FEATURES.items():
+        cols = list(names) + [f"{s}^2" for s in SQUARES[play]]
+        coef = np.array([weights.get(c, 0.0) for c in cols])
+        plays[play] = PlayModel(play, SQUARES[play], np.zeros(len(cols)), np.ones(len(cols)), coef, intercept)
+    return SuccessModel(plays)
+
+
+SAFE = model({"margin_ab": 2.0, "margin_bc": 2.0, "margin_ac": 2.0, "keeper_margin": 2.0, "open_angle": 4.0})
+
+
+def scene(opp) -> Scene:
+    return Scene(FIELD, np.asarray(opp, dtype=float), BALL, PROF, PROF, 4.0)
+
+
+def test_features_of_a_known_triangle():
+    a, b, c = np.array([0.0, 0.0]), np.array([1.0, 0.0]), np.array([1.0, 1.0])
+    f = dict(zip(FEATURES_123, features_123(scene(np.zeros((0, 2))), a, b, c, 2.5, 2.0)[0]))
+    assert f["redirect_angle"] == pytest.approx(math.pi / 2)
+    assert f["leg_ab"] == pytest.approx(1.0) and f["leg_bc"] == pytest.approx(1.0)
+    assert f["v_b"] == pytest.approx(float(BALL.speed_after_distance(2.5, 1.0)))
+    assert f["v_c"] == pytest.approx(float(BALL.speed_after_distance(2.0, 1.0)))
+    t = float(BALL.time_to_distance(2.5, 1.0) + BALL.time_to_distance(2.0, 1.0))
+    assert f["t_ball"] == pytest.approx(t)
+    # no opponent: every margin at its cap, the whole goal mouth open
+    assert f["margin_ab"] == f["margin_bc"] == f["keeper_margin"] == MARGIN_CAP
+    assert f["open_angle"] == pytest.approx(best_shot(FIELD, c, np.zeros((0, 2)), 0.1115, 0.05).width)
+
+
+def test_open_angle_and_margins_see_the_opponents():
+    rng = np.random.default_rng(3)
+    opp = np.array([[2.3, 0.05], [1.0, 0.35], [0.4, -0.6]])
+    c = rng.uniform([0.0, -1.5], [2.0, 1.5], (20, 2))
+    f = features_direct(scene(opp), [-0.5, 0.0], c, 2.5)
+    r = PROF.radius + BALL.radius
+    for i in range(c.shape[0]):
+        assert f[i, FEATURES_DIRECT.index("open_angle")] == pytest.approx(best_shot(FIELD, c[i], opp, r, 0.05).width)
+    # an opponent standing on the pass line takes the ball; one far away does not
+    on = features_direct(scene([[0.5, 0.0]]), [-0.5, 0.0], [[1.5, 0.0]], 2.5)[0, FEATURES_DIRECT.index("margin_ac")]
+    far = features_direct(scene([[0.5, 1.5]]), [-0.5, 0.0], [[1.5, 0.0]], 2.5)[0, FEATURES_DIRECT.index("margin_ac")]
+    assert on < -0.2 < 0.2 < far
+
+
+def test_model_file_round_trip_and_bad_files(tmp_path):
+    X = np.random.default_rng(0).normal(size=(30, len(FEATURES_123)))
+    d = SAFE.to_dict()
+    back = from_dict(json.loads(json.dumps(d)))
+    assert np.allclose(back.predict("123", X), SAFE.predict("123", X))
+    p = SAFE.plays["123"]
+    z = (p.design(X) - p.mean) / p.scale @ p.coef + p.intercept
+    assert np.allclose(SAFE.predict("123", X), 1 / (1 + np.exp(-z)))
+    d["plays"]["123"]["features"] = ["open_angle"]
+    with pytest.raises(ConfigError, match="fitted on features"):
+        from_dict(d)
+    with pytest.raises(ConfigError, match="does not exist"):
+        load_success_model(tmp_path / "none.json")
+    with pytest.raises(ConfigError, match="shape"):
+        SAFE.predict("123", X[:, :3])
+    shipped = load_success_model()  # the package's model file is readable and complete
+    assert set(shipped.plays) == set(PLAY_FEATURES)
+
+
+def _step(search, a, b, c, opp, plays=("123", "direct-pass")):
+    others = np.vstack([np.asarray(a)[None], opp])
+    return search.step(FIELD, a, b, c, others, opp, PROF, BALL, plays=plays)
+
+
+def test_search_respects_the_rules_and_rates_enough_candidates():
+    opp = np.array([[2.3, 0.0], [1.2, -0.4], [0.3, 0.6]])
+    a, b, c = np.array([-0.8, -0.5]), np.array([-0.2, 1.0]), np.array([1.0, 0.8])
+    pp = PlayParams()
+    s = PositioningSearch(SAFE, pp, np.random.default_rng(1))
+    for _ in range(5):
+        found = _step(s, a, b, c, opp)
+    ch, dp = found["123"], found["direct-pass"]
+    assert ch.rated + dp.rated >= 2000
+    for spot in (ch.b, ch.c, dp.c):
+        assert FIELD.in_field(spot, margin=PROF.radius + 0.1)
+        assert not FIELD.in_defense_area(spot, True, PROF.radius + 0.1)
+        assert np.hypot(*(opp - spot).T).min() >= 2 * PROF.radius + 0.1
+    assert pp.min_pass <= np.hypot(*(ch.b - a)) <= pp.max_pass
+    assert pp.min_pass <= np.hypot(*(ch.c - ch.b)) <= pp.max_pass
+    assert ch.pass_speed in SearchParams().pass_speeds and ch.redirect_speed in SearchParams().redirect_speeds
+    assert 0.0 <= ch.p <= 1.0 and set(ch.features) == set(FEATURES_123)
+
+
+def test_warm_start_never_loses_and_hysteresis_stops_the_jitter():
+    opp = np.array([[2.3, 0.0], [1.2, -0.4]])
+    a, b, c = np.array([-0.8, -0.5]), np.array([-0.2, 1.0]), np.array([1.0, 0.8])
+    s = PositioningSearch(SAFE, PlayParams(), np.random.default_rng(2))
+    ps, spots = [], []
+    for _ in range(30):
+        ch = _step(s, a, b, c, opp, plays=("123",))["123"]
+        ps.append(ch.p)
+        spots.append(np.concatenate([ch.b, ch.c]))
+    assert all(q >= p - 1e-12 for p, q in zip(ps, ps[1:]))  # a static world: the incumbent never gets worse
+    changes = sum(not np.allclose(x, y) for x, y in zip(spots, spots[1:]))
+    s0 = PositioningSearch(SAFE, PlayParams(), np.random.default_rng(2), SearchParams(hysteresis=0.0))
+    spots0 = [np.concatenate([(ch := _step(s0, a, b, c, opp, plays=("123",))["123"]).b, ch.c]) for _ in range(30)]
+    changes0 = sum(not np.allclose(x, y) for x, y in zip(spots0, spots0[1:]))
+    assert changes < changes0
+
+
+def test_search_parameters_are_checked():
+    with pytest.raises(ConfigError, match="candidates"):
+        SearchParams(candidates=0)
+    with pytest.raises(ConfigError, match="pass_speeds"):
+        SearchParams(pass_speeds=(2.0, -1.0))
+    with pytest.raises(ConfigError, match="positioning"):
+        PlayParams(positioning="nowhere")
