@@ -9,12 +9,15 @@ towards the search's current spots at 1 m/s, and every frame the search runs war
 the last frame's best (``PositioningSearch.step``: the 1-2-3 shoot's candidates and the direct
 pass's). Baseline in the same run, on the same frames: today's rules (``positioning =
 "triangle"``: C's open spot ``evaluation.open_space_for_shot`` and B's vertex
-``evaluation.triangle_vertex``). Prints p50/p99 of the frame [ms] of both, the ratio, the
+``evaluation.triangle_vertex``; the selector runs them once per decision, not every frame, but
+they are what the search replaces). Prints p50/p99 of the frame [ms] of both, the ratio, the
 candidates rated per frame, and how far the chosen spots move from one frame to the next with
 and without hysteresis. Target: p99 <= 2 ms with >= 2 000 candidates.
 
 As in bench_ai_frame.py the machine is shared: besides the percentiles over all frames the table
-gives those of each frame's fastest of ``--repeats`` runs ("min over repeats").
+gives those of each frame's fastest of ``--repeats`` runs ("min of reps"), and the same for the
+CPU time of this thread (``time.thread_time``: what the frame costs the core, without the time
+the scheduler gave other processes).
 """
 
 from __future__ import annotations
@@ -27,6 +30,7 @@ os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 
 import numpy as np  # noqa: E402
 
+from sslcombo.experiments.positioning_figure import static_world  # noqa: E402
 from sslcombo.experiments.situations_positioning import SituationSpec, draw_situation  # noqa: E402
 from sslcombo.geometry.field import load_field  # noqa: E402
 from sslcombo.profiles import load_robot_profile  # noqa: E402
@@ -35,25 +39,16 @@ from sslcombo.stp.params import PlayParams  # noqa: E402
 from sslcombo.stp.positioning_search import PositioningSearch, SearchParams  # noqa: E402
 from sslcombo.stp.success_model import load_success_model  # noqa: E402
 from sslcombo.world.ball_model import load_ball  # noqa: E402
-from sslcombo.world.state import BallState, RobotState, WorldState  # noqa: E402
 
 RATE = 60.0
 
 
-def world_of(t, fld, ball_pos, ours, theirs) -> WorldState:
-    def rs(i, p, mine):
-        return RobotState(i, mine, np.asarray(p, dtype=float), 0.0, np.zeros(2))
-    return WorldState(t, fld, BallState(np.asarray(ball_pos, dtype=float), np.zeros(2), True, t),
-                      tuple(rs(i, p, True) for i, p in enumerate(ours)),
-                      tuple(rs(i, p, False) for i, p in enumerate(theirs)))
-
-
-def play_situation(sit, frames, repeats, hysteresis, rng_seed, model, params, fld, prof, ball, noise_rng):
+def play_situation(sit, frames, repeats, hysteresis, rng_seed, model, params, fld, prof, ball, noise_rng,
+                   baseline=True):
     """Frame times [ms] (repeats, frames) of the search and of the baseline, and the spot moves [m]."""
-    t_s = np.zeros((repeats, frames))
-    t_b = np.zeros((repeats, frames))
-    moves = []
-    rated = 0
+    t_s, t_b = np.zeros((repeats, frames)), np.zeros((repeats, frames))  # wall time
+    c_s, c_b = np.zeros((repeats, frames)), np.zeros((repeats, frames))  # this thread's CPU time
+    moves, rated = [], []
     for rep in range(repeats):
         search = PositioningSearch(model, params, np.random.default_rng(rng_seed), SearchParams(hysteresis=hysteresis))
         b, c = np.array(sit.b, dtype=float), np.array(sit.c, dtype=float)
@@ -63,19 +58,22 @@ def play_situation(sit, frames, repeats, hysteresis, rng_seed, model, params, fl
         for k in range(frames):
             opp = opp0 + noise_rng.normal(0.0, 0.0013, opp0.shape)
             others = np.vstack([a[None], opp])
-            t0 = time.perf_counter_ns()
+            t0, c0 = time.perf_counter_ns(), time.thread_time_ns()
             found = search.step(fld, a, b, c, others, opp, prof, ball)
             t_s[rep, k] = (time.perf_counter_ns() - t0) * 1e-6
-            world = world_of(k / RATE, fld, a, [a, b, c], opp)
-            t0 = time.perf_counter_ns()
-            spot = ev.open_space_for_shot(world, 2, a, prof, ball, params)
-            if spot is not None:
-                ev.triangle_vertex(world, 1, a, spot.pos, 2, prof, ball, params, require_safe=False)
-            t_b[rep, k] = (time.perf_counter_ns() - t0) * 1e-6
+            c_s[rep, k] = (time.thread_time_ns() - c0) * 1e-6
+            if baseline:
+                world = static_world(fld, a, [a, b, c], opp, k / RATE)
+                t0, c0 = time.perf_counter_ns(), time.thread_time_ns()
+                spot = ev.open_space_for_shot(world, 2, a, prof, ball, params)
+                if spot is not None:
+                    ev.triangle_vertex(world, 1, a, spot.pos, 2, prof, ball, params, require_safe=False)
+                t_b[rep, k] = (time.perf_counter_ns() - t0) * 1e-6
+                c_b[rep, k] = (time.thread_time_ns() - c0) * 1e-6
             ch = found.get("123")
             if ch is None:
                 continue
-            rated = ch.rated + (found["direct-pass"].rated if found.get("direct-pass") else 0)
+            rated.append(ch.rated + (found["direct-pass"].rated if found.get("direct-pass") else 0))
             if rep == 0 and last is not None:
                 moves.append(max(np.hypot(*(ch.b - last.b)), np.hypot(*(ch.c - last.c))))
             last = ch
@@ -83,13 +81,13 @@ def play_situation(sit, frames, repeats, hysteresis, rng_seed, model, params, fl
                 d = tgt - pos
                 n = float(np.hypot(*d))
                 pos += d if n <= 1.0 / RATE else d / n * (1.0 / RATE)
-    return t_s, t_b, np.asarray(moves), rated
+    return (t_s, c_s), (t_b, c_b), np.asarray(moves), rated
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--situations", type=int, default=10)
-    ap.add_argument("--frames", type=int, default=60, help="frames per situation (60 Hz)")
+    ap.add_argument("--situations", type=int, default=8)
+    ap.add_argument("--frames", type=int, default=30, help="frames per situation (60 Hz)")
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--seed", type=int, default=7)
     args = ap.parse_args()
@@ -104,20 +102,24 @@ def main() -> None:
     play_situation(sits[0], 5, 1, 0.03, 0, model, params, fld, prof, ball, noise)  # warm-up: numba compilation
     rows = {}
     for hyst in (SearchParams().hysteresis, 0.0):
-        S, B, M, rated = [], [], [], 0
+        S, B, M, rated = [], [], [], []
         for i, sit in enumerate(sits[1:]):
-            s, b, m, r = play_situation(sit, args.frames, args.repeats, hyst, i, model, params, fld, prof, ball, noise)
+            s, b, m, r = play_situation(sit, args.frames, args.repeats, hyst, i, model, params, fld, prof, ball, noise,
+                                        baseline=hyst > 0)
             S.append(s)
             B.append(b)
             M.append(m)
-            rated = max(rated, r)
-        rows[hyst] = (np.concatenate(S, axis=1), np.concatenate(B, axis=1), np.concatenate(M), rated)
-    s, b, m, rated = rows[SearchParams().hysteresis]
+            rated += r
+        rows[hyst] = ([np.concatenate([x[k] for x in S], axis=1) for k in (0, 1)],
+                      [np.concatenate([x[k] for x in B], axis=1) for k in (0, 1)], np.concatenate(M), rated)
+    (s, cs), (b, cb), m, rated = rows[SearchParams().hysteresis]
     print(f"positioning search, 6 robots, {args.situations} random situations x {args.frames} frames x "
-          f"{args.repeats} repeats; {rated} candidates rated per frame (1-2-3 shoot + direct pass)")
+          f"{args.repeats} repeats; candidates rated per frame (1-2-3 shoot + direct pass, within the rules): "
+          f"min {min(rated)}, median {int(np.median(rated))}")
     print(f"{'':>17} {'search p50':>10} {'p99':>7} | {'triangle p50':>12} {'p99':>7} | {'ratio p50':>9} "
           f"{'p99':>6} | target p99 <= 2 ms")
-    for label, fs, fb in (("all frames", s.ravel(), b.ravel()), ("min over repeats", s.min(axis=0), b.min(axis=0))):
+    for label, fs, fb in (("wall, all frames", s.ravel(), b.ravel()), ("wall, min of reps", s.min(axis=0), b.min(axis=0)),
+                          ("CPU, all frames", cs.ravel(), cb.ravel()), ("CPU, min of reps", cs.min(axis=0), cb.min(axis=0))):
         p50, p99 = np.percentile(fs, [50, 99])
         b50, b99 = np.percentile(fb, [50, 99])
         ok = "ok" if p99 <= 2.0 else "MISSED"

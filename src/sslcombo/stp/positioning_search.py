@@ -29,8 +29,7 @@ from ..errors import ConfigError
 from ..profiles import RobotProfile
 from ..world.ball_model import TwoPhaseBall
 from .params import PlayParams
-from .success_features import (FEATURES_123, FEATURES_DIRECT, Scene, features_123_pairs, features_direct_pairs,
-                               shot_terms)
+from .success_features import FEATURES_123, FEATURES_DIRECT, Scene, rate_123, rate_direct, shot_terms
 from .success_model import SuccessModel
 
 
@@ -38,7 +37,7 @@ from .success_model import SuccessModel
 class SearchParams:
     """How the search samples and what it allows. SI units."""
 
-    candidates: int = 2048  #: (B, C, speeds) candidates of the 1-2-3 shoot rated per frame
+    candidates: int = 2560  #: (B, C, speeds) candidates of the 1-2-3 shoot drawn per frame (among allowed spots)
     b_spots: int = 64  #: B spots drawn per frame (pairs are drawn among them)
     c_spots: int = 64  #: C spots drawn per frame (each also rated for the direct pass, at every pass speed)
     local_share: float = 0.3  #: share of the spots drawn around the incumbent
@@ -82,7 +81,7 @@ class Choice:
     b: np.ndarray | None = None  #: [m] B's spot (1-2-3 shoot)
     redirect_speed: float | None = None  #: [m/s] B's kick (1-2-3 shoot)
     features: dict = field(default_factory=dict)  #: the model's raw features of this candidate
-    rated: int = 0  #: candidates rated this frame for this play
+    rated: int = 0  #: candidates rated by the model this frame for this play (those within the rules)
 
     def to_dict(self) -> dict:
         d = {"play": self.play, "c_spot": [float(v) for v in self.c], "pass_speed": self.pass_speed,
@@ -118,16 +117,19 @@ class PositioningSearch:
 
     # -- candidates ---------------------------------------------------------------------------
     def _spots(self, n: int, box, around) -> np.ndarray:
+        """``n`` spots in ``box``; with an incumbent, the first is it and a share are drawn around it."""
         sp = self.search
-        n_loc = int(round(sp.local_share * n)) if around is not None else 0
-        lo, hi = box
-        pts = self.rng.uniform(lo, hi, size=(n, 2))
-        if n_loc:
-            pts[:n_loc] = np.asarray(around, dtype=float) + self.rng.normal(0.0, sp.local_sigma, size=(n_loc, 2))
+        lo, hi = np.asarray(box[0], dtype=float), np.asarray(box[1], dtype=float)
+        u = self.rng.random((n, 2))
+        pts = lo + u * (hi - lo)
+        if around is not None:
+            k = max(1, int(round(sp.local_share * n)))
+            pts[:k] = np.asarray(around, dtype=float) + self.rng.normal(0.0, sp.local_sigma, size=(k, 2))
             pts[0] = around
         return pts
 
-    def _legal(self, field, spots, others, profile: RobotProfile) -> np.ndarray:
+    def _allowed(self, field, spots, others, start, profile: RobotProfile) -> np.ndarray:
+        """The rules: inside the field, out of both defence areas, clear of ``others``, reachable from ``start``."""
         sp = self.search
         m = profile.radius + sp.field_margin
         ok = np.asarray(field.in_field(spots, margin=m), dtype=bool)
@@ -135,9 +137,9 @@ class PositioningSearch:
         ok &= ~np.asarray(field.in_defense_area(spots, False, m), dtype=bool)
         if len(others):
             o = np.asarray(others, dtype=float).reshape(-1, 2)
-            d = np.hypot(spots[:, None, 0] - o[None, :, 0], spots[:, None, 1] - o[None, :, 1])
-            ok &= d.min(axis=1) >= 2 * profile.radius + sp.clearance
-        return ok
+            d2 = (spots[:, None, 0] - o[None, :, 0]) ** 2 + (spots[:, None, 1] - o[None, :, 1]) ** 2
+            ok &= d2.min(axis=1) >= (2 * profile.radius + sp.clearance) ** 2
+        return ok & (travel_time(np.asarray(start, dtype=float), spots, profile) <= sp.travel_budget)
 
     # -- one frame --------------------------------------------------------------------------
     def step(self, field, ball_pos, b_pos, c_pos, others, opponents, profile: RobotProfile, ball: TwoPhaseBall,
@@ -149,92 +151,91 @@ class PositioningSearch:
         robot but B and C (ours, A included, and theirs) that a spot must keep clear of;
         ``opponents``: the opponents' positions (the model's defenders).
         """
-        sp, pp = self.search, self.params
+        sp = self.search
         a = np.asarray(ball_pos, dtype=float)
-        scene = Scene(field, opponents, ball, opponent_profile or profile, profile, pp.shot_speed)
+        scene = Scene(field, opponents, ball, opponent_profile or profile, profile, self.params.shot_speed)
         hl, hw = field.half_length, field.half_width
         c_box = ((max(-hl, a[0] - sp.c_behind), -hw), (hl, hw))
-        inc_c = self.best_123.c if (self.best_123 is not None and "123" in plays) else (
-            self.best_direct.c if self.best_direct is not None else None)
+        inc = self.best_123 if "123" in plays else None
+        inc_c = inc.c if inc is not None else (self.best_direct.c if self.best_direct is not None else None)
         C = self._spots(sp.c_spots, c_box, inc_c)
-        ok_c = self._legal(field, C, others, profile)
-        ok_c &= travel_time(np.asarray(c_pos, dtype=float), C, profile) <= sp.travel_budget
+        if self.best_direct is not None and inc is not None:  # the direct pass's incumbent spot too
+            C[-1] = self.best_direct.c
+        ok_c = self._allowed(field, C, others, c_pos, profile)
         shots = shot_terms(scene, C)
         out = {}
         if "direct-pass" in plays:
             out["direct-pass"] = self._direct(scene, a, C, ok_c, shots)
         if "123" in plays and b_pos is not None:
-            inc_b = self.best_123.b if self.best_123 is not None else None
-            B = self._spots(sp.b_spots, ((-hl, -hw), (hl, hw)), inc_b)
-            ok_b = self._legal(field, B, others, profile)
-            ok_b &= travel_time(np.asarray(b_pos, dtype=float), B, profile) <= sp.travel_budget
+            B = self._spots(sp.b_spots, ((-hl, -hw), (hl, hw)), inc.b if inc is not None else None)
+            ok_b = self._allowed(field, B, others, b_pos, profile)
+            lo, hi = self._legs()
+            d_ab2 = (B[:, 0] - a[0]) ** 2 + (B[:, 1] - a[1]) ** 2
+            ok_b &= (d_ab2 >= lo * lo) & (d_ab2 <= hi * hi)  # the first leg depends on B's spot only
             out["123"] = self._one_two_three(scene, a, B, ok_b, C, ok_c, shots)
         return out
 
-    def _keep(self, best: Choice, incumbent: Choice | None) -> Choice:
-        if incumbent is None or best.p > incumbent.p + self.search.hysteresis:
+    def _keep(self, best: Choice | None, incumbent: Choice | None) -> Choice | None:
+        """The incumbent, unless the new best beats it by the hysteresis."""
+        if incumbent is None or (best is not None and best.p > incumbent.p + self.search.hysteresis):
             return best
         return incumbent
 
+    def _legs(self):
+        return (self.params.min_pass, self.params.max_pass)
+
     def _direct(self, scene: Scene, a, C, ok_c, shots) -> Choice | None:
-        pp, sp = self.params, self.search
-        speeds = np.asarray(sp.pass_speeds, dtype=float)
-        ic = np.repeat(np.arange(C.shape[0]), speeds.size)
-        vp = np.tile(speeds, C.shape[0])
-        F = features_direct_pairs(scene, a, C, ic, vp, shots)
-        leg = F[:, FEATURES_DIRECT.index("leg_ac")]
-        valid = ok_c[ic] & (leg >= pp.min_pass) & (leg <= pp.max_pass)
-        p = np.where(valid, self.model.predict("direct-pass", F), -1.0)
-        inc = None
-        if self.best_direct is not None:  # the incumbent, rated again on this frame's world
-            inc = self._rate_direct(scene, a, self.best_direct, pp)
-        k = int(np.argmax(p))
-        if p[k] < 0:
-            self.best_direct = inc
-            return inc
-        best = Choice("direct-pass", C[ic[k]].copy(), float(vp[k]), float(p[k]),
-                      features=dict(zip(FEATURES_DIRECT, F[k])), rated=int(p.size))
-        self.best_direct = self._keep(best, inc)
+        sp = self.search
+        VP = np.asarray(sp.pass_speeds, dtype=float)
+        inc = self.best_direct
+        if inc is not None:
+            VP = np.append(VP, inc.pass_speed)
+        n_c, n_v = C.shape[0], len(sp.pass_speeds)
+        ic = np.repeat(np.arange(n_c), n_v)
+        ivp = np.tile(np.arange(n_v), n_c)
+        if inc is not None:  # rated again exactly: C's spot (C[0] or C[-1]) at its own speed
+            j = 0 if np.array_equal(C[0], inc.c) else n_c - 1
+            ic, ivp = np.append(ic, j), np.append(ivp, VP.size - 1)
+        P, F = rate_direct(scene, a, C, ic, ivp, VP, model=self.model.plays["direct-pass"], ok_c=ok_c,
+                           legs=self._legs(), shots=shots)
+        rated = int(np.count_nonzero(P >= 0))
+        incumbent = None
+        if inc is not None and P[-1] >= 0:
+            incumbent = Choice("direct-pass", C[ic[-1]].copy(), float(VP[-1]), float(P[-1]),
+                               features=dict(zip(FEATURES_DIRECT, F[-1])), rated=rated)
+        k = int(np.argmax(P))
+        best = None if P[k] < 0 else Choice("direct-pass", C[ic[k]].copy(), float(VP[ivp[k]]), float(P[k]),
+                                            features=dict(zip(FEATURES_DIRECT, F[k])), rated=rated)
+        self.best_direct = self._keep(best, incumbent)
         return self.best_direct
 
-    def _rate_direct(self, scene, a, c: Choice, pp) -> Choice | None:
-        F = features_direct_pairs(scene, a, c.c[None], np.zeros(1, dtype=np.int64), np.array([c.pass_speed]))
-        leg = F[0, FEATURES_DIRECT.index("leg_ac")]
-        if not pp.min_pass <= leg <= pp.max_pass:
-            return None
-        return Choice("direct-pass", c.c, c.pass_speed, float(self.model.predict("direct-pass", F)[0]),
-                      features=dict(zip(FEATURES_DIRECT, F[0])), rated=c.rated)
-
     def _one_two_three(self, scene: Scene, a, B, ok_b, C, ok_c, shots) -> Choice | None:
-        pp, sp = self.params, self.search
+        sp = self.search
         n = sp.candidates
         VP = np.asarray(sp.pass_speeds, dtype=float)
         VR = np.asarray(sp.redirect_speeds, dtype=float)
         inc = self.best_123
         if inc is not None:  # its speeds are the last entries; its spots are B[0] and C[0]
             VP, VR = np.append(VP, inc.pass_speed), np.append(VR, inc.redirect_speed)
-        ib = self.rng.integers(0, B.shape[0], n)
-        ic = self.rng.integers(0, C.shape[0], n)
-        ivp = self.rng.integers(0, len(sp.pass_speeds), n)
-        ivr = self.rng.integers(0, len(sp.redirect_speeds), n)
+        # pairs among the allowed spots only (the rules are checked per spot once)
+        jb, jc = np.flatnonzero(ok_b), np.flatnonzero(ok_c)
+        if jb.size == 0 or jc.size == 0:
+            self.best_123 = None
+            return None
+        r = self.rng.integers(0, 1 << 30, size=(4, n))
+        ib, ic = jb[r[0] % jb.size], jc[r[1] % jc.size]
+        ivp, ivr = r[2] % len(sp.pass_speeds), r[3] % len(sp.redirect_speeds)
         if inc is not None:  # the incumbent, rated exactly on this frame's world
             ib[0], ic[0], ivp[0], ivr[0] = 0, 0, VP.size - 1, VR.size - 1
-        F = features_123_pairs(scene, a, B, C, ib, ic, ivp, ivr, VP, VR, shots)
-        vp, vr = VP[ivp], VR[ivr]
-        lab = F[:, FEATURES_123.index("leg_ab")]
-        lbc = F[:, FEATURES_123.index("leg_bc")]
-        valid = ok_b[ib] & ok_c[ic] & (lab >= pp.min_pass) & (lab <= pp.max_pass) & (lbc >= pp.min_pass) \
-            & (lbc <= pp.max_pass)
-        p = np.where(valid, self.model.predict("123", F), -1.0)
+        P, F = rate_123(scene, a, B, C, ib, ic, ivp, ivr, VP, VR, model=self.model.plays["123"], ok_b=ok_b,
+                        ok_c=ok_c, legs=self._legs(), shots=shots)
+        rated = int(np.count_nonzero(P >= 0))
         incumbent = None
-        if inc is not None and valid[0]:
-            incumbent = Choice("123", C[0].copy(), float(vp[0]), float(p[0]), B[0].copy(), float(vr[0]),
-                               dict(zip(FEATURES_123, F[0])), int(n))
-        k = int(np.argmax(p))
-        if p[k] < 0:
-            self.best_123 = incumbent
-            return incumbent
-        best = Choice("123", C[ic[k]].copy(), float(vp[k]), float(p[k]), B[ib[k]].copy(), float(vr[k]),
-                      dict(zip(FEATURES_123, F[k])), int(n))
+        if inc is not None and P[0] >= 0:
+            incumbent = Choice("123", C[0].copy(), float(VP[-1]), float(P[0]), B[0].copy(), float(VR[-1]),
+                               dict(zip(FEATURES_123, F[0])), rated)
+        k = int(np.argmax(P))
+        best = None if P[k] < 0 else Choice("123", C[ic[k]].copy(), float(VP[ivp[k]]), float(P[k]), B[ib[k]].copy(),
+                                            float(VR[ivr[k]]), dict(zip(FEATURES_123, F[k])), rated)
         self.best_123 = self._keep(best, incumbent)
         return self.best_123

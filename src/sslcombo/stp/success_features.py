@@ -188,17 +188,34 @@ def _shots(C, shot_speed, goal, opp, r_obs, ball, rob, out):
         out[i, 4] = math.sqrt((tmp[1] - cx) ** 2 + (tmp[2] - cy) ** 2)
 
 
+@nb.njit(cache=True, fastmath=FAST, error_model="numpy", inline="always")
+def _logistic(row, w_raw, w_sq, sq_idx, w0):
+    z = w0
+    for k in range(w_raw.shape[0]):
+        z += row[k] * w_raw[k]
+    for q in range(sq_idx.shape[0]):
+        v = row[sq_idx[q]]
+        z += v * v * w_sq[q]
+    z = min(max(z, -40.0), 40.0)
+    return 1.0 / (1.0 + math.exp(-z))
+
+
 @nb.njit(cache=True, fastmath=FAST, error_model="numpy")
-def _kernel_123(a, B, C, ib, ic, ivp, ivr, VP, VR, shots, ball, opp, rob, out):
+def _kernel_123(a, B, C, ib, ic, ivp, ivr, VP, VR, shots, ball, opp, rob, ok_b, ok_c, lo, hi,
+                w_raw, w_sq, sq_idx, w0, out, P):
+    """Features (out) and P(success) (P; -1: breaks a rule, features not computed) per candidate."""
     tbuf = np.empty(SAMPLES)
     # the first leg depends on B's spot and A's kick speed only: one margin per pair of them
     mab = np.full((B.shape[0], VP.shape[0]), np.nan)
     for n in range(ib.shape[0]):
         i, j = ib[n], ic[n]
-        vp, vr = VP[ivp[n]], VR[ivr[n]]
         bx, by, cx, cy = B[i, 0], B[i, 1], C[j, 0], C[j, 1]
         lab = math.sqrt((bx - a[0]) ** 2 + (by - a[1]) ** 2)
         lbc = math.sqrt((cx - bx) ** 2 + (cy - by) ** 2)
+        if not (ok_b[i] and ok_c[j] and lo <= lab <= hi and lo <= lbc <= hi):
+            P[n] = -1.0
+            continue
+        vp, vr = VP[ivp[n]], VR[ivr[n]]
         sw_p, sw_r = ball[2] * vp, ball[2] * vr
         t_ab = min(_ball_time(vp, sw_p, ball[0], ball[1], lab), 10.0)
         t_c = min(t_ab + _ball_time(vr, sw_r, ball[0], ball[1], lbc), 10.0)
@@ -206,37 +223,45 @@ def _kernel_123(a, B, C, ib, ic, ivp, ivr, VP, VR, shots, ball, opp, rob, out):
         if m != m:  # not yet computed (nan)
             m = _clip(_leg_margin_raw(a[0], a[1], bx, by, vp, ball, opp, rob, tbuf))
             mab[i, ivp[n]] = m
-        out[n, 0] = _angle_at(bx, by, a[0], a[1], cx, cy)
-        out[n, 1] = _angle_at(cx, cy, bx, by, shots[j, 1], shots[j, 2])
-        out[n, 2] = lab
-        out[n, 3] = lbc
-        out[n, 4] = _ball_speed(vp, sw_p, ball[0], ball[1], lab)
-        out[n, 5] = _ball_speed(vr, sw_r, ball[0], ball[1], lbc)
-        out[n, 6] = m
-        out[n, 7] = _clip(_leg_margin_raw(bx, by, cx, cy, vr, ball, opp, rob, tbuf) - t_ab)
-        out[n, 8] = shots[j, 0]
-        out[n, 9] = _clip(shots[j, 3] - t_c)
-        out[n, 10] = shots[j, 4]
-        out[n, 11] = t_c
+        row = out[n]
+        row[0] = _angle_at(bx, by, a[0], a[1], cx, cy)
+        row[1] = _angle_at(cx, cy, bx, by, shots[j, 1], shots[j, 2])
+        row[2] = lab
+        row[3] = lbc
+        row[4] = _ball_speed(vp, sw_p, ball[0], ball[1], lab)
+        row[5] = _ball_speed(vr, sw_r, ball[0], ball[1], lbc)
+        row[6] = m
+        row[7] = _clip(_leg_margin_raw(bx, by, cx, cy, vr, ball, opp, rob, tbuf) - t_ab)
+        row[8] = shots[j, 0]
+        row[9] = _clip(shots[j, 3] - t_c)
+        row[10] = shots[j, 4]
+        row[11] = t_c
+        P[n] = _logistic(row, w_raw, w_sq, sq_idx, w0)
 
 
 @nb.njit(cache=True, fastmath=FAST, error_model="numpy")
-def _kernel_direct(a, C, ic, vp, shots, ball, opp, rob, out):
+def _kernel_direct(a, C, ic, ivp, VP, shots, ball, opp, rob, ok_c, lo, hi, w_raw, w_sq, sq_idx, w0, out, P):
     tbuf = np.empty(SAMPLES)
     for n in range(ic.shape[0]):
         j = ic[n]
         cx, cy = C[j, 0], C[j, 1]
         lac = math.sqrt((cx - a[0]) ** 2 + (cy - a[1]) ** 2)
-        sw = ball[2] * vp[n]
-        t_c = min(_ball_time(vp[n], sw, ball[0], ball[1], lac), 10.0)
-        out[n, 0] = _angle_at(cx, cy, a[0], a[1], shots[j, 1], shots[j, 2])
-        out[n, 1] = lac
-        out[n, 2] = _ball_speed(vp[n], sw, ball[0], ball[1], lac)
-        out[n, 3] = _clip(_leg_margin_raw(a[0], a[1], cx, cy, vp[n], ball, opp, rob, tbuf))
-        out[n, 4] = shots[j, 0]
-        out[n, 5] = _clip(shots[j, 3] - t_c)
-        out[n, 6] = shots[j, 4]
-        out[n, 7] = t_c
+        if not (ok_c[j] and lo <= lac <= hi):
+            P[n] = -1.0
+            continue
+        vp = VP[ivp[n]]
+        sw = ball[2] * vp
+        t_c = min(_ball_time(vp, sw, ball[0], ball[1], lac), 10.0)
+        row = out[n]
+        row[0] = _angle_at(cx, cy, a[0], a[1], shots[j, 1], shots[j, 2])
+        row[1] = lac
+        row[2] = _ball_speed(vp, sw, ball[0], ball[1], lac)
+        row[3] = _clip(_leg_margin_raw(a[0], a[1], cx, cy, vp, ball, opp, rob, tbuf))
+        row[4] = shots[j, 0]
+        row[5] = _clip(shots[j, 3] - t_c)
+        row[6] = shots[j, 4]
+        row[7] = t_c
+        P[n] = _logistic(row, w_raw, w_sq, sq_idx, w0)
 
 
 class Scene:
@@ -273,32 +298,54 @@ def shot_terms(scene: Scene, c) -> np.ndarray:
     return out
 
 
-def features_123_pairs(scene: Scene, a, b_spots, c_spots, ib, ic, ivp, ivr, pass_speeds, redirect_speeds,
-                       shots: np.ndarray | None = None) -> np.ndarray:
-    """(N, len(FEATURES_123)) for N candidates: B at ``b_spots[ib[n]]``, C at ``c_spots[ic[n]]``,
-    A's kick ``pass_speeds[ivp[n]]``, B's ``redirect_speeds[ivr[n]]`` [m/s]."""
+_NO_WEIGHTS = (np.zeros(0), np.zeros(0), np.zeros(0, dtype=np.int64), 0.0)
+
+
+def _weights(model, n_raw: int):
+    if model is None:
+        return (np.zeros(n_raw),) + _NO_WEIGHTS[1:]
+    return model.w_raw, model.w_sq, model.sq_idx, float(model.w0)
+
+
+def rate_123(scene: Scene, a, b_spots, c_spots, ib, ic, ivp, ivr, pass_speeds, redirect_speeds, *, model=None,
+             ok_b=None, ok_c=None, legs=(0.0, np.inf), shots: np.ndarray | None = None):
+    """(P (N,), features (N, len(FEATURES_123))) of N candidates: B at ``b_spots[ib[n]]``, C at
+    ``c_spots[ic[n]]``, A's kick ``pass_speeds[ivp[n]]``, B's ``redirect_speeds[ivr[n]]`` [m/s].
+
+    ``model``: a ``success_model.PlayModel`` of the 1-2-3 shoot (None: P is 0.5). A candidate whose
+    spot is not allowed (``ok_b``/``ok_c`` False) or whose leg lies outside ``legs`` [m] gets
+    P = -1 and no features (its row is left as it was)."""
     b_spots, c_spots = _pts(b_spots), _pts(c_spots)
     idx = [np.ascontiguousarray(v, dtype=np.int64) for v in (ib, ic, ivp, ivr)]
     n = idx[0].shape[0]
     shots = shot_terms(scene, c_spots) if shots is None else shots
-    out = np.empty((n, len(FEATURES_123)))
+    ok_b = np.ones(b_spots.shape[0], dtype=np.bool_) if ok_b is None else np.ascontiguousarray(ok_b, dtype=np.bool_)
+    ok_c = np.ones(c_spots.shape[0], dtype=np.bool_) if ok_c is None else np.ascontiguousarray(ok_c, dtype=np.bool_)
+    out = np.zeros((n, len(FEATURES_123)))
+    P = np.empty(n)
     _kernel_123(np.asarray(a, dtype=float).reshape(2), b_spots, c_spots, *idx,
                 np.ascontiguousarray(pass_speeds, dtype=float).reshape(-1),
                 np.ascontiguousarray(redirect_speeds, dtype=float).reshape(-1), shots, scene.ball, scene.opp,
-                scene.rob, out)
-    return out
+                scene.rob, ok_b, ok_c, float(legs[0]), float(legs[1]), *_weights(model, len(FEATURES_123)), out, P)
+    return P, out
 
 
-def features_direct_pairs(scene: Scene, a, c_spots, ic, pass_speed, shots: np.ndarray | None = None) -> np.ndarray:
-    """(N, len(FEATURES_DIRECT)) for N candidates (``c_spots[ic[n]]``, pass speeds (N,))."""
+def rate_direct(scene: Scene, a, c_spots, ic, ivp, pass_speeds, *, model=None, ok_c=None, legs=(0.0, np.inf),
+                shots: np.ndarray | None = None):
+    """(P (N,), features (N, len(FEATURES_DIRECT))) of N direct passes to ``c_spots[ic[n]]`` at
+    ``pass_speeds[ivp[n]]`` (as ``rate_123``)."""
     c_spots = _pts(c_spots)
     ic = np.ascontiguousarray(ic, dtype=np.int64)
+    ivp = np.ascontiguousarray(ivp, dtype=np.int64)
     n = ic.shape[0]
     shots = shot_terms(scene, c_spots) if shots is None else shots
-    out = np.empty((n, len(FEATURES_DIRECT)))
-    _kernel_direct(np.asarray(a, dtype=float).reshape(2), c_spots, ic, _speeds(pass_speed, n), shots, scene.ball,
-                   scene.opp, scene.rob, out)
-    return out
+    ok_c = np.ones(c_spots.shape[0], dtype=np.bool_) if ok_c is None else np.ascontiguousarray(ok_c, dtype=np.bool_)
+    out = np.zeros((n, len(FEATURES_DIRECT)))
+    P = np.empty(n)
+    _kernel_direct(np.asarray(a, dtype=float).reshape(2), c_spots, ic, ivp,
+                   np.ascontiguousarray(pass_speeds, dtype=float).reshape(-1), shots, scene.ball, scene.opp, scene.rob,
+                   ok_c, float(legs[0]), float(legs[1]), *_weights(model, len(FEATURES_DIRECT)), out, P)
+    return P, out
 
 
 def features_123(scene: Scene, a, b, c, pass_speed, redirect_speed) -> np.ndarray:
@@ -308,10 +355,12 @@ def features_123(scene: Scene, a, b, c, pass_speed, redirect_speed) -> np.ndarra
     n = max(b.shape[0], c.shape[0])
     b, c = _pts(b, n), _pts(c, n)
     idx = np.arange(n)
-    return features_123_pairs(scene, a, b, c, idx, idx, idx, idx, _speeds(pass_speed, n), _speeds(redirect_speed, n))
+    return rate_123(scene, a, b, c, idx, idx, idx, idx, _speeds(pass_speed, n), _speeds(redirect_speed, n))[1]
 
 
 def features_direct(scene: Scene, a, c, pass_speed) -> np.ndarray:
     """(N, len(FEATURES_DIRECT)) for N candidate spots of C (N, 2) [m]."""
     c = _pts(c)
-    return features_direct_pairs(scene, a, c, np.arange(c.shape[0]), pass_speed)
+    n = c.shape[0]
+    idx = np.arange(n)
+    return rate_direct(scene, a, c, idx, idx, _speeds(pass_speed, n))[1]

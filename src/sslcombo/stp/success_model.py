@@ -28,7 +28,9 @@ FORMAT = "sslcombo-success-model"
 
 @dataclass(frozen=True)
 class PlayModel:
-    """One play's logistic regression."""
+    """One play's logistic regression. ``w_raw``, ``w_sq``, ``w0``, ``sq_idx`` (set on construction):
+    the standardisation folded into the weights, z = raw @ w_raw + raw[:, sq_idx]^2 @ w_sq + w0,
+    which is how the compiled rating (``success_features.rate_123``) evaluates it."""
 
     play: str  #: "123" or "direct-pass"
     squares: tuple  #: raw features whose square is a further column, in order
@@ -55,10 +57,10 @@ class PlayModel:
             raise ConfigError(f"success model ({self.play}): intercept must be finite, got {self.intercept!r}")
         # the standardisation folded into the weights: z = raw @ w_raw + (raw[:, sq] ** 2) @ w_sq + w0
         w = self.coef / self.scale
-        object.__setattr__(self, "_w_raw", np.ascontiguousarray(w[:len(raw)]))
-        object.__setattr__(self, "_w_sq", np.ascontiguousarray(w[len(raw):]))
-        object.__setattr__(self, "_w0", float(self.intercept - np.sum(self.mean * w)))
-        object.__setattr__(self, "_sq_idx", np.array([raw.index(s) for s in self.squares], dtype=np.int64))
+        object.__setattr__(self, "w_raw", np.ascontiguousarray(w[:len(raw)]))
+        object.__setattr__(self, "w_sq", np.ascontiguousarray(w[len(raw):]))
+        object.__setattr__(self, "w0", float(self.intercept - np.sum(self.mean * w)))
+        object.__setattr__(self, "sq_idx", np.array([raw.index(s) for s in self.squares], dtype=np.int64))
 
     @property
     def columns(self) -> tuple:
@@ -79,8 +81,8 @@ class PlayModel:
         names = PLAY_FEATURES[self.play]
         if raw.ndim != 2 or raw.shape[1] != len(names):
             raise ConfigError(f"success model ({self.play}) needs features of shape (N, {len(names)}), got {raw.shape}")
-        sq = raw[:, self._sq_idx]
-        z = raw @ self._w_raw + (sq * sq) @ self._w_sq + self._w0
+        sq = raw[:, self.sq_idx]
+        z = raw @ self.w_raw + (sq * sq) @ self.w_sq + self.w0
         return 1.0 / (1.0 + np.exp(-np.clip(z, -40.0, 40.0)))
 
     def to_dict(self) -> dict:

@@ -19,8 +19,8 @@ from ..geometry.field import Field
 from ..world.ball_model import TwoPhaseBall
 
 #: debug-shape layer -> page overlay; layers not listed go to "debug"
-LAYER_OVERLAYS = {"pass": "passes", "shoot": "passes", "prediction": "prediction", "meeting": "prediction",
-                  "ball-path": "prediction", "roles": "roles"}
+LAYER_OVERLAYS = {"pass": "passes", "shoot": "passes", "positioning": "passes", "prediction": "prediction",
+                  "meeting": "prediction", "ball-path": "prediction", "roles": "roles"}
 
 SHAPE_KINDS = ("line", "point", "path", "circle")
 MAX_SHAPES = 400  #: per frame; more are dropped (and counted)
