@@ -110,6 +110,8 @@ def test_search_respects_the_rules_and_rates_enough_candidates():
     assert pp.min_pass <= np.hypot(*(ch.c - ch.b)) <= pp.max_pass
     assert ch.pass_speed in SearchParams().pass_speeds and ch.redirect_speed in SearchParams().redirect_speeds
     assert 0.0 <= ch.p <= 1.0 and set(ch.features) == set(FEATURES_123)
+    assert ch.features["own_clearance"] >= SearchParams().min_clear  # no teammate in the ball's way
+    assert np.hypot(*(ch.c - FIELD.their_goal)) <= SearchParams().max_shot
 
 
 def test_warm_start_never_loses_and_hysteresis_stops_the_jitter():

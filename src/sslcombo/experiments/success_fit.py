@@ -26,7 +26,7 @@ from ..world.ball_model import load_ball
 from .stats import wilson
 
 #: raw features whose square is a further column (success peaks at middling angles and lengths)
-SQUARES = {"123": ("redirect_angle", "turn_c", "leg_ab", "leg_bc"), "direct-pass": ("turn_c", "leg_ac")}
+SQUARES = {"123": ("redirect_angle", "turn_c", "leg_ab", "leg_bc", "own_clearance"), "direct-pass": ("turn_c", "leg_ac")}
 HOLDOUT = 0.25  #: share of the trials (the last by index) held out
 REGULARISATION = 1.0  #: scikit-learn's C (inverse L2 strength) on standardised columns
 BINS = 5  #: reliability bins (equal width in predicted probability)

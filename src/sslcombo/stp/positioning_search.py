@@ -9,8 +9,10 @@ C's spot, A's and B's kick speeds) and the best direct pass (C's spot, A's kick 
   field (C: from A's depth less ``c_behind`` to the goal line); the incumbent's own spots are
   always in; ``candidates`` (B, C) pairs and speeds are drawn from them;
 - rules as constraints: inside the field by ``field_margin``, out of both defence areas, clear of
-  every other robot, legs between ``PlayParams.min_pass`` and ``max_pass``, and each robot able to
-  reach its spot within ``travel_budget`` (the trapezoid time from rest with the robot profile);
+  every other robot, legs between ``PlayParams.min_pass`` and ``max_pass``, each robot able to
+  reach its spot within ``travel_budget`` (the trapezoid time from rest with the robot profile),
+  C within ``max_shot`` of the goal (inside the model's training data), and our own robots off
+  the ball's path by ``min_clear``;
 - warm start and hysteresis: the incumbent is rated again on the new world; a new best replaces
   it only if it is better by ``hysteresis`` (a probability), so the targets do not jitter
   between near-equal spots from frame to frame.
@@ -49,6 +51,13 @@ class SearchParams:
     clearance: float = 0.1  #: [m] beyond two robot radii, from every other robot
     c_behind: float = 1.0  #: [m] C's spots start this far behind A's depth
     travel_budget: float = 3.0  #: [s] B and C must be able to reach their spots within this
+    #: [m] C shoots from at most this far from the goal centre: the model is fitted on trials with
+    #: C within 3.5 m (``situations_positioning``); its edge has few trials, and a maximiser goes
+    #: where the model errs high, so the search stays inside
+    max_shot: float = 3.0
+    #: [m] our own robots keep this far from the ball's path (``own_clearance``: C off A->B, A off
+    #: B->C, A and B off C's shot): a robot radius plus the ball's plus a margin for aim errors
+    min_clear: float = 0.25
 
     def __post_init__(self) -> None:
         for k in ("candidates", "b_spots", "c_spots"):
@@ -57,14 +66,14 @@ class SearchParams:
                 raise ConfigError(f"search parameter {k} must be an integer >= 1, got {v!r}")
         if not 0.0 <= self.local_share <= 1.0:
             raise ConfigError(f"search parameter local_share must be in [0, 1], got {self.local_share!r}")
-        for k in ("local_sigma", "travel_budget"):
+        for k in ("local_sigma", "travel_budget", "max_shot"):
             if not (math.isfinite(getattr(self, k)) and getattr(self, k) > 0):
                 raise ConfigError(f"search parameter {k} must be a finite number > 0, got {getattr(self, k)!r}")
         for k in ("pass_speeds", "redirect_speeds"):
             v = getattr(self, k)
             if not v or not all(isinstance(s, (int, float)) and math.isfinite(s) and s > 0 for s in v):
                 raise ConfigError(f"search parameter {k} must be positive speeds [m/s], got {v!r}")
-        for k in ("hysteresis", "field_margin", "clearance", "c_behind"):
+        for k in ("hysteresis", "field_margin", "clearance", "c_behind", "min_clear"):
             v = getattr(self, k)
             if not (math.isfinite(v) and v >= 0):
                 raise ConfigError(f"search parameter {k} must be a finite number >= 0, got {v!r}")
@@ -81,7 +90,9 @@ class Choice:
     b: np.ndarray | None = None  #: [m] B's spot (1-2-3 shoot)
     redirect_speed: float | None = None  #: [m/s] B's kick (1-2-3 shoot)
     features: dict = field(default_factory=dict)  #: the model's raw features of this candidate
-    rated: int = 0  #: candidates rated by the model this frame for this play (those within the rules)
+    #: candidates rated by the model this frame for this play (features and P computed: those whose
+    #: spots and legs are within the rules; the own-clearance rule is checked on them)
+    rated: int = 0
 
     def to_dict(self) -> dict:
         d = {"play": self.play, "c_spot": [float(v) for v in self.c], "pass_speed": self.pass_speed,
@@ -162,6 +173,8 @@ class PositioningSearch:
         if self.best_direct is not None and inc is not None:  # the direct pass's incumbent spot too
             C[-1] = self.best_direct.c
         ok_c = self._allowed(field, C, others, c_pos, profile)
+        g = field.their_goal
+        ok_c &= (C[:, 0] - g[0]) ** 2 + (C[:, 1] - g[1]) ** 2 <= sp.max_shot ** 2
         shots = shot_terms(scene, C)
         out = {}
         if "direct-pass" in plays:
@@ -196,9 +209,8 @@ class PositioningSearch:
         if inc is not None:  # rated again exactly: C's spot (C[0] or C[-1]) at its own speed
             j = 0 if np.array_equal(C[0], inc.c) else n_c - 1
             ic, ivp = np.append(ic, j), np.append(ivp, VP.size - 1)
-        P, F = rate_direct(scene, a, C, ic, ivp, VP, model=self.model.plays["direct-pass"], ok_c=ok_c,
-                           legs=self._legs(), shots=shots)
-        rated = int(np.count_nonzero(P >= 0))
+        P, F, rated = rate_direct(scene, a, C, ic, ivp, VP, model=self.model.plays["direct-pass"], ok_c=ok_c,
+                                  legs=self._legs(), shots=shots)
         incumbent = None
         if inc is not None and P[-1] >= 0:
             incumbent = Choice("direct-pass", C[ic[-1]].copy(), float(VP[-1]), float(P[-1]),
@@ -227,9 +239,8 @@ class PositioningSearch:
         ivp, ivr = r[2] % len(sp.pass_speeds), r[3] % len(sp.redirect_speeds)
         if inc is not None:  # the incumbent, rated exactly on this frame's world
             ib[0], ic[0], ivp[0], ivr[0] = 0, 0, VP.size - 1, VR.size - 1
-        P, F = rate_123(scene, a, B, C, ib, ic, ivp, ivr, VP, VR, model=self.model.plays["123"], ok_b=ok_b,
-                        ok_c=ok_c, legs=self._legs(), shots=shots)
-        rated = int(np.count_nonzero(P >= 0))
+        P, F, rated = rate_123(scene, a, B, C, ib, ic, ivp, ivr, VP, VR, model=self.model.plays["123"], ok_b=ok_b,
+                               ok_c=ok_c, legs=self._legs(), min_clear=sp.min_clear, shots=shots)
         incumbent = None
         if inc is not None and P[0] >= 0:
             incumbent = Choice("123", C[0].copy(), float(VP[-1]), float(P[0]), B[0].copy(), float(VR[-1]),

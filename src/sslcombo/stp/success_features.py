@@ -18,7 +18,10 @@ Features of the 1-2-3 shoot (``FEATURES_123``), angles [rad], lengths [m], speed
   the ball needs to get there, counted from A's kick); clipped to +-``MARGIN_CAP``;
 - ``open_angle``: the widest open interval of the goal mouth seen from C (opponents as discs);
 - ``keeper_margin``: the same margin along C's shot to the middle of that interval;
-- ``shot_distance``: C to that aim point; ``t_ball``: the ball's time from A's kick to C.
+- ``shot_distance``: C to that aim point; ``t_ball``: the ball's time from A's kick to C;
+- ``own_clearance``: how far our own robots stay from the ball's path: the least of C's distance
+  to the pass A->B, A's to the pass B->C, and A's and B's to C's shot, clipped to [0, ``CLEAR_CAP``]
+  (the opponents are in the margins and the open angle; a teammate in the way stops the ball too).
 
 The direct pass (``FEATURES_DIRECT``) has the same with A->C as its one leg: ``turn_c`` (from
 A), ``leg_ac``, ``v_c``, ``margin_ac``, ``open_angle``, ``keeper_margin``, ``shot_distance``,
@@ -39,8 +42,9 @@ import numba as nb
 import numpy as np
 
 FEATURES_123 = ("redirect_angle", "turn_c", "leg_ab", "leg_bc", "v_b", "v_c", "margin_ab", "margin_bc",
-                "open_angle", "keeper_margin", "shot_distance", "t_ball")
+                "open_angle", "keeper_margin", "shot_distance", "t_ball", "own_clearance")
 FEATURES_DIRECT = ("turn_c", "leg_ac", "v_c", "margin_ac", "open_angle", "keeper_margin", "shot_distance", "t_ball")
+CLEAR_CAP = 1.0  #: [m] own_clearance is clipped to this
 MARGIN_CAP = 1.0  #: [s] margins are clipped to +- this (beyond it a pass is as safe / as lost as it gets)
 SAMPLES = 6  #: points per leg at which the margin is taken
 _INF = 1e9
@@ -189,6 +193,16 @@ def _shots(C, shot_speed, goal, opp, r_obs, ball, rob, out):
 
 
 @nb.njit(cache=True, fastmath=FAST, error_model="numpy", inline="always")
+def _seg_dist(px, py, sx, sy, ex, ey):
+    """[m] from (px, py) to the segment s-e."""
+    dx, dy = ex - sx, ey - sy
+    L2 = dx * dx + dy * dy
+    t = 0.0 if L2 < 1e-12 else min(max(((px - sx) * dx + (py - sy) * dy) / L2, 0.0), 1.0)
+    qx, qy = sx + t * dx - px, sy + t * dy - py
+    return math.sqrt(qx * qx + qy * qy)
+
+
+@nb.njit(cache=True, fastmath=FAST, error_model="numpy", inline="always")
 def _logistic(row, w_raw, w_sq, sq_idx, w0):
     z = w0
     for k in range(w_raw.shape[0]):
@@ -201,10 +215,12 @@ def _logistic(row, w_raw, w_sq, sq_idx, w0):
 
 
 @nb.njit(cache=True, fastmath=FAST, error_model="numpy")
-def _kernel_123(a, B, C, ib, ic, ivp, ivr, VP, VR, shots, ball, opp, rob, ok_b, ok_c, lo, hi,
+def _kernel_123(a, B, C, ib, ic, ivp, ivr, VP, VR, shots, ball, opp, rob, ok_b, ok_c, lo, hi, min_clear,
                 w_raw, w_sq, sq_idx, w0, out, P):
-    """Features (out) and P(success) (P; -1: breaks a rule, features not computed) per candidate."""
+    """Features (out) and P(success) (P; -1: breaks a rule) per candidate; returns how many were
+    rated in full (features and P computed; the own-clearance rule may then still reject them)."""
     tbuf = np.empty(SAMPLES)
+    rated = 0
     # the first leg depends on B's spot and A's kick speed only: one margin per pair of them
     mab = np.full((B.shape[0], VP.shape[0]), np.nan)
     for n in range(ib.shape[0]):
@@ -236,12 +252,20 @@ def _kernel_123(a, B, C, ib, ic, ivp, ivr, VP, VR, shots, ball, opp, rob, ok_b, 
         row[9] = _clip(shots[j, 3] - t_c)
         row[10] = shots[j, 4]
         row[11] = t_c
-        P[n] = _logistic(row, w_raw, w_sq, sq_idx, w0)
+        ax, ay = shots[j, 1], shots[j, 2]
+        clear = min(_seg_dist(cx, cy, a[0], a[1], bx, by), _seg_dist(a[0], a[1], bx, by, cx, cy),
+                    _seg_dist(bx, by, cx, cy, ax, ay), _seg_dist(a[0], a[1], cx, cy, ax, ay))
+        row[12] = min(clear, CLEAR_CAP)
+        p = _logistic(row, w_raw, w_sq, sq_idx, w0)
+        rated += 1
+        P[n] = p if clear >= min_clear else -1.0
+    return rated
 
 
 @nb.njit(cache=True, fastmath=FAST, error_model="numpy")
 def _kernel_direct(a, C, ic, ivp, VP, shots, ball, opp, rob, ok_c, lo, hi, w_raw, w_sq, sq_idx, w0, out, P):
     tbuf = np.empty(SAMPLES)
+    rated = 0
     for n in range(ic.shape[0]):
         j = ic[n]
         cx, cy = C[j, 0], C[j, 1]
@@ -262,6 +286,8 @@ def _kernel_direct(a, C, ic, ivp, VP, shots, ball, opp, rob, ok_c, lo, hi, w_raw
         row[6] = shots[j, 4]
         row[7] = t_c
         P[n] = _logistic(row, w_raw, w_sq, sq_idx, w0)
+        rated += 1
+    return rated
 
 
 class Scene:
@@ -308,13 +334,15 @@ def _weights(model, n_raw: int):
 
 
 def rate_123(scene: Scene, a, b_spots, c_spots, ib, ic, ivp, ivr, pass_speeds, redirect_speeds, *, model=None,
-             ok_b=None, ok_c=None, legs=(0.0, np.inf), shots: np.ndarray | None = None):
-    """(P (N,), features (N, len(FEATURES_123))) of N candidates: B at ``b_spots[ib[n]]``, C at
+             ok_b=None, ok_c=None, legs=(0.0, np.inf), min_clear: float = 0.0, shots: np.ndarray | None = None):
+    """(P (N,), features (N, len(FEATURES_123)), rated) of N candidates: B at ``b_spots[ib[n]]``, C at
     ``c_spots[ic[n]]``, A's kick ``pass_speeds[ivp[n]]``, B's ``redirect_speeds[ivr[n]]`` [m/s].
 
     ``model``: a ``success_model.PlayModel`` of the 1-2-3 shoot (None: P is 0.5). A candidate whose
     spot is not allowed (``ok_b``/``ok_c`` False) or whose leg lies outside ``legs`` [m] gets
-    P = -1 and no features (its row is left as it was)."""
+    P = -1 and no features (its row is left zero); one whose ``own_clearance`` is below
+    ``min_clear`` [m] (a teammate in the ball's way) gets P = -1 with its features. ``rated``: how
+    many candidates had their features and P computed."""
     b_spots, c_spots = _pts(b_spots), _pts(c_spots)
     idx = [np.ascontiguousarray(v, dtype=np.int64) for v in (ib, ic, ivp, ivr)]
     n = idx[0].shape[0]
@@ -323,16 +351,17 @@ def rate_123(scene: Scene, a, b_spots, c_spots, ib, ic, ivp, ivr, pass_speeds, r
     ok_c = np.ones(c_spots.shape[0], dtype=np.bool_) if ok_c is None else np.ascontiguousarray(ok_c, dtype=np.bool_)
     out = np.zeros((n, len(FEATURES_123)))
     P = np.empty(n)
-    _kernel_123(np.asarray(a, dtype=float).reshape(2), b_spots, c_spots, *idx,
+    rated = _kernel_123(np.asarray(a, dtype=float).reshape(2), b_spots, c_spots, *idx,
                 np.ascontiguousarray(pass_speeds, dtype=float).reshape(-1),
                 np.ascontiguousarray(redirect_speeds, dtype=float).reshape(-1), shots, scene.ball, scene.opp,
-                scene.rob, ok_b, ok_c, float(legs[0]), float(legs[1]), *_weights(model, len(FEATURES_123)), out, P)
-    return P, out
+                scene.rob, ok_b, ok_c, float(legs[0]), float(legs[1]), float(min_clear),
+                        *_weights(model, len(FEATURES_123)), out, P)
+    return P, out, int(rated)
 
 
 def rate_direct(scene: Scene, a, c_spots, ic, ivp, pass_speeds, *, model=None, ok_c=None, legs=(0.0, np.inf),
                 shots: np.ndarray | None = None):
-    """(P (N,), features (N, len(FEATURES_DIRECT))) of N direct passes to ``c_spots[ic[n]]`` at
+    """(P (N,), features (N, len(FEATURES_DIRECT)), rated) of N direct passes to ``c_spots[ic[n]]`` at
     ``pass_speeds[ivp[n]]`` (as ``rate_123``)."""
     c_spots = _pts(c_spots)
     ic = np.ascontiguousarray(ic, dtype=np.int64)
@@ -342,10 +371,10 @@ def rate_direct(scene: Scene, a, c_spots, ic, ivp, pass_speeds, *, model=None, o
     ok_c = np.ones(c_spots.shape[0], dtype=np.bool_) if ok_c is None else np.ascontiguousarray(ok_c, dtype=np.bool_)
     out = np.zeros((n, len(FEATURES_DIRECT)))
     P = np.empty(n)
-    _kernel_direct(np.asarray(a, dtype=float).reshape(2), c_spots, ic, ivp,
+    rated = _kernel_direct(np.asarray(a, dtype=float).reshape(2), c_spots, ic, ivp,
                    np.ascontiguousarray(pass_speeds, dtype=float).reshape(-1), shots, scene.ball, scene.opp, scene.rob,
-                   ok_c, float(legs[0]), float(legs[1]), *_weights(model, len(FEATURES_DIRECT)), out, P)
-    return P, out
+                           ok_c, float(legs[0]), float(legs[1]), *_weights(model, len(FEATURES_DIRECT)), out, P)
+    return P, out, int(rated)
 
 
 def features_123(scene: Scene, a, b, c, pass_speed, redirect_speed) -> np.ndarray:
