@@ -113,6 +113,8 @@ def main() -> None:
         rows[hyst] = ([np.concatenate([x[k] for x in S], axis=1) for k in (0, 1)],
                       [np.concatenate([x[k] for x in B], axis=1) for k in (0, 1)], np.concatenate(M), rated)
     (s, cs), (b, cb), m, rated = rows[SearchParams().hysteresis]
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    print(f"machine load average {load:.1f} on {os.cpu_count()} cores (others' processes share this core)")
     print(f"positioning search, 6 robots, {args.situations} random situations x {args.frames} frames x "
           f"{args.repeats} repeats; candidates rated per frame (1-2-3 shoot + direct pass, within the rules): "
           f"min {min(rated)}, median {int(np.median(rated))}")

@@ -7,7 +7,8 @@ C's spot, A's and B's kick speeds) and the best direct pass (C's spot, A's kick 
 - spots: ``b_spots`` for B and ``c_spots`` for C, a share ``local_share`` of them drawn around
   the incumbent (last frame's best, Gaussian ``local_sigma``), the rest uniformly over the
   field (C: from A's depth less ``c_behind`` to the goal line); the incumbent's own spots are
-  always in; ``candidates`` (B, C) pairs and speeds are drawn from them;
+  always in; (B, C) pairs and kick speeds are drawn from them until ``candidates`` candidates
+  (with the direct passes: every C spot at every pass speed) have been rated in full;
 - rules as constraints: inside the field by ``field_margin``, out of both defence areas, clear of
   every other robot, legs between ``PlayParams.min_pass`` and ``max_pass``, each robot able to
   reach its spot within ``travel_budget`` (the trapezoid time from rest with the robot profile),
@@ -23,7 +24,7 @@ One ``numpy.random.Generator`` (given) draws the candidates, so a run is reprodu
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -39,7 +40,12 @@ from .success_model import SuccessModel
 class SearchParams:
     """How the search samples and what it allows. SI units."""
 
-    candidates: int = 2560  #: (B, C, speeds) candidates of the 1-2-3 shoot drawn per frame (among allowed spots)
+    #: candidates rated in full per frame (1-2-3 shoots and direct passes together): the 1-2-3
+    #: shoot's (B, C, speeds) pairs are drawn among the allowed spots in up to ``batches`` batches
+    #: until the count is reached (the first ``first_batch`` x what is missing, then the shortfall)
+    candidates: int = 2000
+    first_batch: float = 1.08
+    batches: int = 3
     b_spots: int = 64  #: B spots drawn per frame (pairs are drawn among them)
     c_spots: int = 64  #: C spots drawn per frame (each also rated for the direct pass, at every pass speed)
     local_share: float = 0.3  #: share of the spots drawn around the incumbent
@@ -60,13 +66,13 @@ class SearchParams:
     min_clear: float = 0.25
 
     def __post_init__(self) -> None:
-        for k in ("candidates", "b_spots", "c_spots"):
+        for k in ("candidates", "b_spots", "c_spots", "batches"):
             v = getattr(self, k)
             if isinstance(v, bool) or not isinstance(v, int) or v < 1:
                 raise ConfigError(f"search parameter {k} must be an integer >= 1, got {v!r}")
         if not 0.0 <= self.local_share <= 1.0:
             raise ConfigError(f"search parameter local_share must be in [0, 1], got {self.local_share!r}")
-        for k in ("local_sigma", "travel_budget", "max_shot"):
+        for k in ("local_sigma", "travel_budget", "max_shot", "first_batch"):
             if not (math.isfinite(getattr(self, k)) and getattr(self, k) > 0):
                 raise ConfigError(f"search parameter {k} must be a finite number > 0, got {getattr(self, k)!r}")
         for k in ("pass_speeds", "redirect_speeds"):
@@ -121,6 +127,8 @@ class PositioningSearch:
         self.rng = rng
         self.best_123: Choice | None = None
         self.best_direct: Choice | None = None
+        self._rated_direct = 0
+        self._yield = 1.0  #: share of the drawn 1-2-3 pairs that were rated in full, last frame
 
     def reset(self) -> None:
         """Forget the incumbents (a new attack)."""
@@ -139,8 +147,8 @@ class PositioningSearch:
             pts[0] = around
         return pts
 
-    def _allowed(self, field, spots, others, start, profile: RobotProfile) -> np.ndarray:
-        """The rules: inside the field, out of both defence areas, clear of ``others``, reachable from ``start``."""
+    def _allowed(self, field, spots, others, profile: RobotProfile) -> np.ndarray:
+        """The rules of a spot: inside the field, out of both defence areas, clear of ``others``."""
         sp = self.search
         m = profile.radius + sp.field_margin
         ok = np.asarray(field.in_field(spots, margin=m), dtype=bool)
@@ -150,7 +158,7 @@ class PositioningSearch:
             o = np.asarray(others, dtype=float).reshape(-1, 2)
             d2 = (spots[:, None, 0] - o[None, :, 0]) ** 2 + (spots[:, None, 1] - o[None, :, 1]) ** 2
             ok &= d2.min(axis=1) >= (2 * profile.radius + sp.clearance) ** 2
-        return ok & (travel_time(np.asarray(start, dtype=float), spots, profile) <= sp.travel_budget)
+        return ok
 
     # -- one frame --------------------------------------------------------------------------
     def step(self, field, ball_pos, b_pos, c_pos, others, opponents, profile: RobotProfile, ball: TwoPhaseBall,
@@ -172,20 +180,25 @@ class PositioningSearch:
         C = self._spots(sp.c_spots, c_box, inc_c)
         if self.best_direct is not None and inc is not None:  # the direct pass's incumbent spot too
             C[-1] = self.best_direct.c
-        ok_c = self._allowed(field, C, others, c_pos, profile)
+        with_b = "123" in plays and b_pos is not None
+        B = self._spots(sp.b_spots, ((-hl, -hw), (hl, hw)), inc.b if inc is not None else None) if with_b else C[:0]
+        ok = self._allowed(field, np.concatenate([C, B]), others, profile)
+        ok_c, ok_b = ok[:C.shape[0]], ok[C.shape[0]:]
+        ok_c &= travel_time(np.asarray(c_pos, dtype=float), C, profile) <= sp.travel_budget
         g = field.their_goal
         ok_c &= (C[:, 0] - g[0]) ** 2 + (C[:, 1] - g[1]) ** 2 <= sp.max_shot ** 2
         shots = shot_terms(scene, C)
         out = {}
+        rated = 0
         if "direct-pass" in plays:
             out["direct-pass"] = self._direct(scene, a, C, ok_c, shots)
-        if "123" in plays and b_pos is not None:
-            B = self._spots(sp.b_spots, ((-hl, -hw), (hl, hw)), inc.b if inc is not None else None)
-            ok_b = self._allowed(field, B, others, b_pos, profile)
+            rated = self._rated_direct
+        if with_b:
+            ok_b &= travel_time(np.asarray(b_pos, dtype=float), B, profile) <= sp.travel_budget
             lo, hi = self._legs()
             d_ab2 = (B[:, 0] - a[0]) ** 2 + (B[:, 1] - a[1]) ** 2
             ok_b &= (d_ab2 >= lo * lo) & (d_ab2 <= hi * hi)  # the first leg depends on B's spot only
-            out["123"] = self._one_two_three(scene, a, B, ok_b, C, ok_c, shots)
+            out["123"] = self._one_two_three(scene, a, B, ok_b, C, ok_c, shots, max(sp.candidates - rated, 1))
         return out
 
     def _keep(self, best: Choice | None, incumbent: Choice | None) -> Choice | None:
@@ -211,6 +224,7 @@ class PositioningSearch:
             ic, ivp = np.append(ic, j), np.append(ivp, VP.size - 1)
         P, F, rated = rate_direct(scene, a, C, ic, ivp, VP, model=self.model.plays["direct-pass"], ok_c=ok_c,
                                   legs=self._legs(), shots=shots)
+        self._rated_direct = rated
         incumbent = None
         if inc is not None and P[-1] >= 0:
             incumbent = Choice("direct-pass", C[ic[-1]].copy(), float(VP[-1]), float(P[-1]),
@@ -221,9 +235,9 @@ class PositioningSearch:
         self.best_direct = self._keep(best, incumbent)
         return self.best_direct
 
-    def _one_two_three(self, scene: Scene, a, B, ok_b, C, ok_c, shots) -> Choice | None:
+    def _one_two_three(self, scene: Scene, a, B, ok_b, C, ok_c, shots, target: int) -> Choice | None:
+        """The best 1-2-3 shoot among pairs drawn until at least ``target`` were rated in full."""
         sp = self.search
-        n = sp.candidates
         VP = np.asarray(sp.pass_speeds, dtype=float)
         VR = np.asarray(sp.redirect_speeds, dtype=float)
         inc = self.best_123
@@ -234,19 +248,35 @@ class PositioningSearch:
         if jb.size == 0 or jc.size == 0:
             self.best_123 = None
             return None
-        r = self.rng.integers(0, 1 << 30, size=(4, n))
-        ib, ic = jb[r[0] % jb.size], jc[r[1] % jc.size]
-        ivp, ivr = r[2] % len(sp.pass_speeds), r[3] % len(sp.redirect_speeds)
-        if inc is not None:  # the incumbent, rated exactly on this frame's world
-            ib[0], ic[0], ivp[0], ivr[0] = 0, 0, VP.size - 1, VR.size - 1
-        P, F, rated = rate_123(scene, a, B, C, ib, ic, ivp, ivr, VP, VR, model=self.model.plays["123"], ok_b=ok_b,
-                               ok_c=ok_c, legs=self._legs(), min_clear=sp.min_clear, shots=shots)
+        # the first batch from the last frame's yield (rated / drawn), so that one batch usually does
+        batches, rated = [], 0
+        n = int(math.ceil(target * min(sp.first_batch / max(self._yield, 0.2), 5.0)))
+        for _ in range(sp.batches):
+            r = self.rng.integers(0, 1 << 30, size=(4, n))
+            ib, ic = jb[r[0] % jb.size], jc[r[1] % jc.size]
+            ivp, ivr = r[2] % len(sp.pass_speeds), r[3] % len(sp.redirect_speeds)
+            if inc is not None and not batches:  # the incumbent, rated exactly on this frame's world
+                ib[0], ic[0], ivp[0], ivr[0] = 0, 0, VP.size - 1, VR.size - 1
+            P, F, k_rated = rate_123(scene, a, B, C, ib, ic, ivp, ivr, VP, VR, model=self.model.plays["123"],
+                                     ok_b=ok_b, ok_c=ok_c, legs=self._legs(), min_clear=sp.min_clear, shots=shots)
+            batches.append((P, F, ib, ic, ivp, ivr))
+            rated += k_rated
+            self._yield = max(k_rated / n, 0.05)
+            if rated >= target or k_rated == 0:
+                break
+            n = int(math.ceil((target - rated) * n / k_rated * 1.1)) + 16  # the shortfall at this batch's yield
+        P0, F0 = batches[0][0], batches[0][1]
         incumbent = None
-        if inc is not None and P[0] >= 0:
-            incumbent = Choice("123", C[0].copy(), float(VP[-1]), float(P[0]), B[0].copy(), float(VR[-1]),
-                               dict(zip(FEATURES_123, F[0])), rated)
-        k = int(np.argmax(P))
-        best = None if P[k] < 0 else Choice("123", C[ic[k]].copy(), float(VP[ivp[k]]), float(P[k]), B[ib[k]].copy(),
-                                            float(VR[ivr[k]]), dict(zip(FEATURES_123, F[k])), rated)
+        if inc is not None and P0[0] >= 0:
+            incumbent = Choice("123", C[0].copy(), float(VP[-1]), float(P0[0]), B[0].copy(), float(VR[-1]),
+                               dict(zip(FEATURES_123, F0[0])), rated)
+        best = None
+        for P, F, ib, ic, ivp, ivr in batches:
+            k = int(np.argmax(P))
+            if P[k] >= 0 and (best is None or P[k] > best.p):
+                best = Choice("123", C[ic[k]].copy(), float(VP[ivp[k]]), float(P[k]), B[ib[k]].copy(),
+                              float(VR[ivr[k]]), dict(zip(FEATURES_123, F[k])), rated)
         self.best_123 = self._keep(best, incumbent)
+        if self.best_123 is not None:
+            self.best_123 = replace(self.best_123, rated=rated)
         return self.best_123

@@ -46,7 +46,7 @@ FEATURES_123 = ("redirect_angle", "turn_c", "leg_ab", "leg_bc", "v_b", "v_c", "m
 FEATURES_DIRECT = ("turn_c", "leg_ac", "v_c", "margin_ac", "open_angle", "keeper_margin", "shot_distance", "t_ball")
 CLEAR_CAP = 1.0  #: [m] own_clearance is clipped to this
 MARGIN_CAP = 1.0  #: [s] margins are clipped to +- this (beyond it a pass is as safe / as lost as it gets)
-SAMPLES = 6  #: points per leg at which the margin is taken
+SAMPLES = 5  #: points per leg at which the margin is taken
 _INF = 1e9
 #: fast-math flags without nnan/ninf (as ``analysis``'s kernels)
 FAST = {"nsz", "arcp", "contract", "afn", "reassoc"}
