@@ -28,7 +28,10 @@ from .stats import wilson
 #: raw features whose square is a further column (success peaks at middling angles and lengths)
 SQUARES = {"123": ("redirect_angle", "turn_c", "leg_ab", "leg_bc", "own_clearance"), "direct-pass": ("turn_c", "leg_ac")}
 HOLDOUT = 0.25  #: share of the trials (the last by index) held out
-REGULARISATION = 1.0  #: scikit-learn's C (inverse L2 strength) on standardised columns
+#: candidate L2 strengths (scikit-learn's C, inverse) on standardised columns; the fit picks one by
+#: 5-fold cross-validation of the Brier score on the training trials (never the held-out ones)
+REGULARISATION = (0.01, 0.03, 0.1, 0.3, 1.0, 3.0)
+FOLDS = 5
 BINS = 5  #: reliability bins (equal width in predicted probability)
 
 
@@ -102,6 +105,7 @@ def reliability(p: np.ndarray, y: np.ndarray, bins: int = BINS) -> list[dict]:
 def fit_play(play: str, X: np.ndarray, y: np.ndarray, holdout: float = HOLDOUT) -> tuple[PlayModel, dict]:
     """Fit one play on the first (1 - holdout) trials; score the rest."""
     from sklearn.linear_model import LogisticRegression  # the fit only: the AI evaluates with numpy
+    from sklearn.model_selection import StratifiedKFold
 
     n = X.shape[0]
     n_test = int(round(holdout * n))
@@ -118,8 +122,20 @@ def fit_play(play: str, X: np.ndarray, y: np.ndarray, holdout: float = HOLDOUT) 
     scale = D[:n_train].std(axis=0)
     scale = np.where(scale > 1e-9, scale, 1.0)
     Z = (D - mean) / scale
-    lr = LogisticRegression(C=REGULARISATION, max_iter=5000)
-    lr.fit(Z[:n_train], y[:n_train])
+    Zt, yt = Z[:n_train], y[:n_train]
+    k = max(2, min(FOLDS, int(min(yt.sum(), n_train - yt.sum()))))
+    folds = list(StratifiedKFold(n_splits=k, shuffle=True, random_state=0).split(Zt, yt))
+
+    def cv_brier(c: float) -> float:
+        errs = []
+        for tr, va in folds:
+            m = LogisticRegression(C=c, max_iter=5000).fit(Zt[tr], yt[tr])
+            errs.append(brier(m.predict_proba(Zt[va])[:, 1], yt[va]))
+        return float(np.mean(errs))
+
+    cv = {c: cv_brier(c) for c in REGULARISATION}
+    best_c = min(cv, key=cv.get)
+    lr = LogisticRegression(C=best_c, max_iter=5000).fit(Zt, yt)
     model = PlayModel(play, SQUARES[play], mean, scale, lr.coef_[0].astype(float), float(lr.intercept_[0]))
     p_test = model.predict(X[n_train:])
     y_test = y[n_train:]
@@ -131,6 +147,7 @@ def fit_play(play: str, X: np.ndarray, y: np.ndarray, holdout: float = HOLDOUT) 
         "log_loss": log_loss(p_test, y_test), "log_loss_constant": log_loss(np.full(n_test, base), y_test),
         "reliability": reliability(p_test, y_test),
         "coefficients": dict(zip(model.columns, map(float, model.coef))),
+        "regularisation_C": best_c, "cv_brier": {str(c): v for c, v in cv.items()},
     }
     report["brier_skill"] = 1.0 - report["brier"] / report["brier_constant"] if report["brier_constant"] > 0 else None
     return model, report
