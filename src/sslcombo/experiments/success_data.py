@@ -48,7 +48,8 @@ def make_model(out: str | Path, n: int, seed: int, *, workers: int = 1, backend:
     """Collect (or resume) the trials, fit the model, write it and its report.
 
     Writes ``<out>/success/success_model.json`` (and ``model_out`` too, e.g. the package's
-    ``data/success_model.json``), ``<out>/success/report.json`` and ``<out>/success/reliability.png``.
+    ``data/success_model.json``), ``<out>/success/report.json``, ``<out>/success/reliability.png``
+    and ``<out>/success/features.csv`` (the fit's data: one row per trial, its features and outcome).
     """
     records, errors = collect(out, n, seed, workers=workers, backend=backend, progress=progress)
     doc = document([], workers=workers, backend=backend)
@@ -60,8 +61,30 @@ def make_model(out: str | Path, n: int, seed: int, *, workers: int = 1, backend:
     write_json(nan_free(model.to_dict()), d / "success_model.json")
     if model_out is not None:
         write_json(nan_free(model.to_dict()), model_out)
+    write_features_csv(records, d / "features.csv")
     report = nan_free({"format": "sslcombo-success-report", "meta": meta, "plays": reports})
     write_json(report, d / "report.json")
     plot_reliability(reports, d / "reliability.png",
                      f"success model on held-out trials (seed {seed}, {len(records)} trials)")
     return report
+
+
+def write_features_csv(records, path: Path) -> None:
+    """The fit's data as CSV: trial name, play, defence, outcome class, success, then the play's features."""
+    import csv
+    import io
+
+    from ..stp.success_model import PLAY_FEATURES
+    from .results import write_atomic
+    from .success_fit import trial_features
+
+    cols = sorted({f for names in PLAY_FEATURES.values() for f in names})
+    buf = io.StringIO()
+    w = csv.writer(buf)
+    w.writerow(["name", "play", "defence", "cls", "success", *cols])
+    for r in records:
+        play, f, y = trial_features(r)
+        vals = dict(zip(PLAY_FEATURES[play], f))
+        w.writerow([r["name"], play, r["extra"].get("defence", ""), r["cls"], y,
+                    *(f"{vals[c]:.6g}" if c in vals else "" for c in cols)])
+    write_atomic(path, buf.getvalue())
