@@ -250,11 +250,11 @@ class PositioningSearch:
             return None
         # the first batch from the last frame's yield (rated / drawn), so that one batch usually does
         batches, rated = [], 0
+        highs = np.array([[jb.size], [jc.size], [len(sp.pass_speeds)], [len(sp.redirect_speeds)]])
         n = int(math.ceil(target * min(sp.first_batch / max(self._yield, 0.2), 5.0)))
         for _ in range(sp.batches):
-            r = self.rng.integers(0, 1 << 30, size=(4, n))
-            ib, ic = jb[r[0] % jb.size], jc[r[1] % jc.size]
-            ivp, ivr = r[2] % len(sp.pass_speeds), r[3] % len(sp.redirect_speeds)
+            r = self.rng.integers(0, highs, size=(4, n))
+            ib, ic, ivp, ivr = jb[r[0]], jc[r[1]], r[2], r[3]
             if inc is not None and not batches:  # the incumbent, rated exactly on this frame's world
                 ib[0], ic[0], ivp[0], ivr[0] = 0, 0, VP.size - 1, VR.size - 1
             P, F, k_rated = rate_123(scene, a, B, C, ib, ic, ivp, ivr, VP, VR, model=self.model.plays["123"],
