@@ -115,9 +115,10 @@ class SearchSetupPlay(Play):
         ch = self.choice
         if ch is not None:
             a = tuple(float(v) for v in world.ball.pos)
-            pts = [a] + ([tuple(ch.b)] if ch.b is not None and ch.play == "123" else []) + [tuple(ch.c)]
+            spots = ([ch.b] if ch.b is not None and ch.play == "123" else []) + [ch.c]
+            pts = [a] + [(float(p[0]), float(p[1])) for p in spots]
             shapes = [dbg.Path(tuple(pts), "#7fdfff", f"search: {ch.play} P={ch.p:.2f}", "positioning")]
-            shapes += [dbg.Point(tuple(p), "#7fdfff", lbl, "positioning") for p, lbl in
+            shapes += [dbg.Point(p, "#7fdfff", lbl, "positioning") for p, lbl in
                        zip(pts[1:], (["B", "C"] if len(pts) == 3 else ["C"]))]
             out.debug.extend(shapes)
         return out
