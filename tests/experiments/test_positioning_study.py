@@ -97,3 +97,16 @@ def test_one_searched_episode_plays_the_searched_spots():
     assert res.metrics["decisions"][0]["branch"] == "search"
     assert dec and dec[0]["search"]["rated"] >= 2000
     assert dec[0]["b_spot"] == dec[0]["search"]["b_spot"] and 0 <= dec[0]["search"]["p_success"] <= 1
+
+
+def test_figure_positioning_command(tmp_path):
+    from click.testing import CliRunner
+
+    from sslcombo.experiments.figure_cli import figure
+
+    out = tmp_path / "spots.png"
+    res = CliRunner().invoke(figure, ["positioning", "--seed", "2", "--situation", "1", "--out", str(out)])
+    assert res.exit_code == 0, res.output
+    assert out.stat().st_size > 10_000 and "search: B (" in res.output
+    bad = CliRunner().invoke(figure, ["positioning", "--model", str(tmp_path / "none.json"), "--out", str(out)])
+    assert bad.exit_code != 0 and "does not exist" in bad.output
