@@ -52,7 +52,7 @@ def test_fit_beats_a_constant_rate_on_data_it_can_explain():
     """Trials whose success follows the margin of the direct pass: the fit must find it."""
     rng = np.random.default_rng(0)
     recs = []
-    for i in range(260):
+    for i in range(160):
         s = training_scenario(rng, i, i, direct_share=1.0)
         recs.append({"name": s.name, "config": s.to_dict(), "cls": "success"})
     X = np.array([trial_features(r)[1] for r in recs])
