@@ -14,8 +14,9 @@ Features of the 1-2-3 shoot (``FEATURES_123``), angles [rad], lengths [m], speed
 - ``leg_ab``, ``leg_bc``: the pass lengths; ``v_b``, ``v_c``: the two-phase ball's speed on
   arrival at B (A's kick) and at C (B's kick, taken as a fresh kick of the redirect speed);
 - ``margin_ab``, ``margin_bc``: the ball-aware time margin along each leg: over points of the
-  ball's path, the least (time any opponent needs to get within reach of the point) minus (time
-  the ball needs to get there, counted from A's kick); clipped to +-``MARGIN_CAP``;
+  ball's path (``SAMPLES`` evenly spaced and the one nearest to each opponent), the least (time
+  any opponent needs to get within reach of the point) minus (time the ball needs to get there,
+  counted from A's kick); clipped to +-``MARGIN_CAP``;
 - ``open_angle``: the widest open interval of the goal mouth seen from C (opponents as discs);
 - ``keeper_margin``: the same margin along C's shot to the middle of that interval;
 - ``shot_distance``: C to that aim point; ``t_ball``: the ball's time from A's kick to C;
@@ -46,7 +47,7 @@ FEATURES_123 = ("redirect_angle", "turn_c", "leg_ab", "leg_bc", "v_b", "v_c", "m
 FEATURES_DIRECT = ("turn_c", "leg_ac", "v_c", "margin_ac", "open_angle", "keeper_margin", "shot_distance", "t_ball")
 CLEAR_CAP = 1.0  #: [m] own_clearance is clipped to this
 MARGIN_CAP = 1.0  #: [s] margins are clipped to +- this (beyond it a pass is as safe / as lost as it gets)
-SAMPLES = 5  #: points per leg at which the margin is taken
+SAMPLES = 4  #: points per leg at which the margin is taken, besides the point nearest to each opponent
 _INF = 1e9
 #: fast-math flags without nnan/ninf (as ``analysis``'s kernels)
 FAST = {"nsz", "arcp", "contract", "afn", "reassoc"}
@@ -107,8 +108,13 @@ def _leg_margin_raw(sx, sy, ex, ey, v, ball, opp, rob, tbuf):
         qx, qy = opp[j, 0] - sx, opp[j, 1] - sy
         along = min(max(qx * ux + qy * uy, 0.0), end)
         gx, gy = qx - along * ux, qy - along * uy
-        if _robot_time(math.sqrt(gx * gx + gy * gy) - reach, acc, vmax) - t_end >= best:
+        t_near = _robot_time(math.sqrt(gx * gx + gy * gy) - reach, acc, vmax)
+        if t_near - t_end >= best:
             continue
+        # the point of the leg nearest to the opponent, then the fixed samples
+        m = t_near - _ball_time(v, sw, acc_slide, acc_roll, max(along, 1e-3))
+        if m < best:
+            best = m
         for k in range(SAMPLES):
             s = end * (k + 1.0) / SAMPLES
             ox, oy = qx - ux * s, qy - uy * s
