@@ -250,10 +250,10 @@ class PositioningSearch:
             return None
         # the first batch from the last frame's yield (rated / drawn), so that one batch usually does
         batches, rated = [], 0
-        highs = np.array([[jb.size], [jc.size], [len(sp.pass_speeds)], [len(sp.redirect_speeds)]])
+        highs = np.array([[jb.size], [jc.size], [len(sp.pass_speeds)], [len(sp.redirect_speeds)]], dtype=float)
         n = int(math.ceil(target * min(sp.first_batch / max(self._yield, 0.2), 5.0)))
         for _ in range(sp.batches):
-            r = self.rng.integers(0, highs, size=(4, n))
+            r = (self.rng.random((4, n)) * highs).astype(np.int64)  # uniform indices (faster than integers)
             ib, ic, ivp, ivr = jb[r[0]], jc[r[1]], r[2], r[3]
             if inc is not None and not batches:  # the incumbent, rated exactly on this frame's world
                 ib[0], ic[0], ivp[0], ivr[0] = 0, 0, VP.size - 1, VR.size - 1

@@ -346,7 +346,7 @@ def rate_123(scene: Scene, a, b_spots, c_spots, ib, ic, ivp, ivr, pass_speeds, r
 
     ``model``: a ``success_model.PlayModel`` of the 1-2-3 shoot (None: P is 0.5). A candidate whose
     spot is not allowed (``ok_b``/``ok_c`` False) or whose leg lies outside ``legs`` [m] gets
-    P = -1 and no features (its row is left zero); one whose ``own_clearance`` is below
+    P = -1 and no features (its row is undefined); one whose ``own_clearance`` is below
     ``min_clear`` [m] (a teammate in the ball's way) gets P = -1 with its features. ``rated``: how
     many candidates had their features and P computed."""
     b_spots, c_spots = _pts(b_spots), _pts(c_spots)
@@ -355,7 +355,7 @@ def rate_123(scene: Scene, a, b_spots, c_spots, ib, ic, ivp, ivr, pass_speeds, r
     shots = shot_terms(scene, c_spots) if shots is None else shots
     ok_b = np.ones(b_spots.shape[0], dtype=np.bool_) if ok_b is None else np.ascontiguousarray(ok_b, dtype=np.bool_)
     ok_c = np.ones(c_spots.shape[0], dtype=np.bool_) if ok_c is None else np.ascontiguousarray(ok_c, dtype=np.bool_)
-    out = np.zeros((n, len(FEATURES_123)))
+    out = np.empty((n, len(FEATURES_123)))
     P = np.empty(n)
     rated = _kernel_123(np.asarray(a, dtype=float).reshape(2), b_spots, c_spots, *idx,
                 np.ascontiguousarray(pass_speeds, dtype=float).reshape(-1),
@@ -375,7 +375,7 @@ def rate_direct(scene: Scene, a, c_spots, ic, ivp, pass_speeds, *, model=None, o
     n = ic.shape[0]
     shots = shot_terms(scene, c_spots) if shots is None else shots
     ok_c = np.ones(c_spots.shape[0], dtype=np.bool_) if ok_c is None else np.ascontiguousarray(ok_c, dtype=np.bool_)
-    out = np.zeros((n, len(FEATURES_DIRECT)))
+    out = np.empty((n, len(FEATURES_DIRECT)))
     P = np.empty(n)
     rated = _kernel_direct(np.asarray(a, dtype=float).reshape(2), c_spots, ic, ivp,
                    np.ascontiguousarray(pass_speeds, dtype=float).reshape(-1), shots, scene.ball, scene.opp, scene.rob,
