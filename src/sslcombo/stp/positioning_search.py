@@ -129,6 +129,10 @@ class PositioningSearch:
         self.best_direct: Choice | None = None
         self._rated_direct = 0
         self._yield = 1.0  #: share of the drawn 1-2-3 pairs that were rated in full, last frame
+        self._grids: dict = {}  #: the direct passes' index arrays, by (C spots, speeds, incumbent)
+        #: the pass speeds, and one slot for the direct pass's incumbent's
+        self._direct_speeds = np.append(np.asarray(search.pass_speeds, dtype=float), 0.0)
+        self._speeds_123 = (self._direct_speeds.copy(), np.append(np.asarray(search.redirect_speeds, dtype=float), 0.0))
 
     def reset(self) -> None:
         """Forget the incumbents (a new attack)."""
@@ -212,16 +216,20 @@ class PositioningSearch:
 
     def _direct(self, scene: Scene, a, C, ok_c, shots) -> Choice | None:
         sp = self.search
-        VP = np.asarray(sp.pass_speeds, dtype=float)
         inc = self.best_direct
-        if inc is not None:
-            VP = np.append(VP, inc.pass_speed)
+        VP = self._direct_speeds
         n_c, n_v = C.shape[0], len(sp.pass_speeds)
-        ic = np.repeat(np.arange(n_c), n_v)
-        ivp = np.tile(np.arange(n_v), n_c)
+        key = (n_c, n_v, inc is not None)
+        if key not in self._grids:  # every C spot at every pass speed (and one slot for the incumbent)
+            ic = np.repeat(np.arange(n_c), n_v)
+            ivp = np.tile(np.arange(n_v), n_c)
+            if inc is not None:
+                ic, ivp = np.append(ic, 0), np.append(ivp, n_v)
+            self._grids[key] = (ic, ivp)
+        ic, ivp = self._grids[key]
         if inc is not None:  # rated again exactly: C's spot (C[0] or C[-1]) at its own speed
-            j = 0 if np.array_equal(C[0], inc.c) else n_c - 1
-            ic, ivp = np.append(ic, j), np.append(ivp, VP.size - 1)
+            VP[n_v] = inc.pass_speed
+            ic[-1] = 0 if (C[0, 0] == inc.c[0] and C[0, 1] == inc.c[1]) else n_c - 1
         P, F, rated = rate_direct(scene, a, C, ic, ivp, VP, model=self.model.plays["direct-pass"], ok_c=ok_c,
                                   legs=self._legs(), shots=shots)
         self._rated_direct = rated
@@ -238,11 +246,10 @@ class PositioningSearch:
     def _one_two_three(self, scene: Scene, a, B, ok_b, C, ok_c, shots, target: int) -> Choice | None:
         """The best 1-2-3 shoot among pairs drawn until at least ``target`` were rated in full."""
         sp = self.search
-        VP = np.asarray(sp.pass_speeds, dtype=float)
-        VR = np.asarray(sp.redirect_speeds, dtype=float)
         inc = self.best_123
+        VP, VR = self._speeds_123
         if inc is not None:  # its speeds are the last entries; its spots are B[0] and C[0]
-            VP, VR = np.append(VP, inc.pass_speed), np.append(VR, inc.redirect_speed)
+            VP[-1], VR[-1] = inc.pass_speed, inc.redirect_speed
         # pairs among the allowed spots only (the rules are checked per spot once)
         jb, jc = np.flatnonzero(ok_b), np.flatnonzero(ok_c)
         if jb.size == 0 or jc.size == 0:
