@@ -60,7 +60,7 @@ def run_single_trials(scenarios: list[Scenario], path: str | Path, *, workers: i
     done = read_lines(path)
     todo = [s for s in scenarios if s.name not in done]
     tasks = [TrialTask(s, 0, trial_seed(s.seed, 0), None, *trial_plant(s, 0)) for s in todo]
-    by_seed = {(t.scenario.name): t.scenario for t in tasks}
+    by_name = {t.scenario.name: t.scenario for t in tasks}
     errors = 0
     bar = None
     be = make_backend(backend, workers)
@@ -73,7 +73,7 @@ def run_single_trials(scenarios: list[Scenario], path: str | Path, *, workers: i
             task_id = bar.add_task(path.parent.name, total=len(tasks))
         with path.open("a", encoding="utf-8") as fh:
             for rec in be.imap_unordered(_run_named, tasks):
-                s = by_seed[rec["name"]]
+                s = by_name[rec["name"]]
                 if rec["cls"] == "error":
                     errors += 1
                     print(f"{s.name}: {rec.get('error')}")
