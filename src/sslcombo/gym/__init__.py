@@ -17,11 +17,7 @@ spaces, the reward and the baselines.
 
 from __future__ import annotations
 
-try:
-    import gymnasium
-except ModuleNotFoundError as exc:  # pragma: no cover - the extra is missing
-    raise ModuleNotFoundError(f"sslcombo.gym needs gymnasium: pip install 'sslcombo[gym]' ({exc})",
-                              name=exc.name) from exc
+import gymnasium  # the extra: pip install 'sslcombo[gym]'
 
 from .layout import LayoutRanges
 from .onetwothree_env import OneTwoThreeEnv

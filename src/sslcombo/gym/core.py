@@ -47,7 +47,7 @@ from .judge import Crossing, cos_to
 from .layout import Layout, LayoutRanges
 
 OPTIONS = ("plant", "vision", "field", "plant_seed")  #: what ``reset(options=...)`` may change for one episode
-WARMUP_STEPS = 50  #: control steps at most before the world model tracks the ball and our robots
+WARMUP_STEPS = 100  #: control steps at most before the world model tracks the ball and our robots
 POOL_SEED = 0  #: the scenario seed of the plant pool (``plants`` > 0)
 SETTLED_SPEED = 0.15  #: [m/s] A passes once the agent's robots move slower than this ...
 SETTLED_TURN = 0.5  #: [rad/s] ... and turn slower than this (as the play's A waits for B),
@@ -211,7 +211,7 @@ class PlayEnv(gymnasium.Env):
         for _ in range(WARMUP_STEPS):
             self._feed(sim.step([command(self.skill_context, i) for i in ids]))
             w = self.world
-            if w.ball.status == "tracking" and all(w.our(i) is not None for i in ids):
+            if w.ball.status in ("tracking", "coasting") and all(w.our(i) is not None for i in ids):
                 return
         raise StateError(f"the world model did not track the ball and robots {ids} within {WARMUP_STEPS} steps")
 

@@ -1,0 +1,135 @@
+"""The Gymnasium environments (issue 19): the checker passes, seeded rollouts repeat, the vector
+API on processes works, observations are our world model's, the hand-made skill can succeed and
+a robot standing still cannot, and bad options and actions are refused by name."""
+
+import math
+import warnings
+
+import gymnasium
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import sslcombo.gym  # noqa: F401  (registers the environments)
+from sslcombo.errors import ConfigError, InputError, StateError
+from sslcombo.gym import OneTwoThreeEnv, RedirectEnv
+from sslcombo.gym.policies import make_policy
+from sslcombo.kick_model import RedirectModel
+from sslcombo.world.ball_model import load_ball
+
+IDS = ("sslcombo/Redirect-v0", "sslcombo/OneTwoThree-v0")
+
+
+@pytest.mark.parametrize("cls", [RedirectEnv, OneTwoThreeEnv])
+def test_check_env_passes(cls):
+    env = cls(plant="rsim-like")
+    with warnings.catch_warnings(record=True) as record:  # the checker warns about what it finds
+        warnings.simplefilter("always")
+        check_env(env, skip_render_check=True)
+    assert [str(w.message) for w in record] == []
+    env.close()
+
+
+def _rollout(env_id, seed, steps, **options):
+    env = gymnasium.make(env_id, **options)
+    obs, info = env.reset(seed=seed)
+    rng = np.random.default_rng(seed)
+    out = [obs]
+    rewards = []
+    for _ in range(steps):
+        obs, r, term, trunc, info = env.step(rng.uniform(-1, 1, env.action_space.shape).astype(np.float32))
+        out.append(obs)
+        rewards.append(r)
+        if term or trunc:
+            break
+    env.close()
+    return np.array(out), rewards, info
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_a_seeded_rollout_repeats_bit_for_bit(env_id):
+    a = _rollout(env_id, 7, 120, plant="varied", plants=2)
+    b = _rollout(env_id, 7, 120, plant="varied", plants=2)
+    np.testing.assert_array_equal(a[0], b[0])
+    assert a[1] == b[1] and a[2] == b[2]
+    c = _rollout(env_id, 8, 5, plant="varied", plants=2)
+    assert not np.array_equal(a[0][0], c[0][0])  # another seed, another episode
+
+
+def test_the_vector_api_runs_on_processes_and_matches_single_environments():
+    envs = gymnasium.make_vec("sslcombo/Redirect-v0", num_envs=2, vectorization_mode="async", plant="exact")
+    try:
+        obs, info = envs.reset(seed=3)
+        assert obs.shape == (2, envs.single_observation_space.shape[0])
+        actions = np.zeros((2, 3), dtype=np.float32)
+        for _ in range(10):
+            obs, r, term, trunc, info = envs.step(actions)
+    finally:
+        envs.close()
+    single, _, _ = _rollout_still("sslcombo/Redirect-v0", 3, 10, plant="exact")
+    np.testing.assert_array_equal(obs[0], single)  # the first sub-environment is seeded 3
+
+
+def _rollout_still(env_id, seed, steps, **options):
+    env = gymnasium.make(env_id, **options)
+    obs, info = env.reset(seed=seed)
+    for _ in range(steps):
+        obs, r, term, trunc, info = env.step(np.zeros(env.action_space.shape, dtype=np.float32))
+    env.close()
+    return obs, r, info
+
+
+def test_observations_are_our_world_models_not_the_truth_and_the_ai_keeps_nominal_models():
+    env = RedirectEnv(plant="varied")
+    obs, info = env.reset(seed=5)
+    for _ in range(30):
+        obs, *_ = env.step(np.array([0.5, 0.0, 0.3], dtype=np.float32))
+    np.testing.assert_array_equal(obs, env.observe())  # made from env.world, our world model's state
+    b_truth = env.setup.sim.truth().robots[("blue", env.ids["B"])]
+    b_seen = env.world.our(env.ids["B"])
+    L = env.world.field.half_length
+    assert obs[1] == np.float32(b_seen.pos[0] / L)
+    assert obs[1] != np.float32(b_truth.pos[0] / L)  # vision noise and delay: not the truth
+    ctx = env.skill_context
+    assert ctx.ball == load_ball() and ctx.redirect == RedirectModel()
+    assert env.setup.sim.config.redirect != RedirectModel()  # ... while the plant is another
+
+
+def test_the_hand_made_skill_redirects_and_standing_still_does_not():
+    env = gymnasium.make("sslcombo/Redirect-v0", plant="exact")
+    wins = {}
+    for name in ("hand-made", "still"):
+        policy = make_policy(name, env)
+        wins[name] = 0
+        for seed in (101, 104):
+            obs, _ = env.reset(seed=seed)
+            total = 0.0
+            while True:
+                obs, r, term, trunc, info = env.step(policy(obs))
+                total += r
+                if term or trunc:
+                    break
+            wins[name] += info["is_success"]
+            if info["is_success"]:
+                assert total > 1.0  # the success's 1 and the shaped approach and aim
+    assert wins == {"hand-made": 2, "still": 0}
+
+
+def test_bad_options_and_actions_are_refused_by_name():
+    with pytest.raises(ConfigError, match="plant profile 'nope'"):
+        RedirectEnv(plant="nope")
+    with pytest.raises(ConfigError, match="plant_seed"):
+        RedirectEnv(plant_seed=-1)
+    with pytest.raises(ConfigError, match="keeper"):
+        OneTwoThreeEnv(keeper="none")
+    env = RedirectEnv(plant="exact")
+    with pytest.raises(StateError, match="reset"):
+        env.step(np.zeros(3))
+    with pytest.raises(ConfigError, match="unknown reset options"):
+        env.reset(seed=1, options={"plnat": "exact"})
+    env.reset(seed=1, options={"plant": "rsim-like", "plant_seed": 4})
+    assert env.setup.plant.profile == "rsim-like"
+    with pytest.raises(InputError, match="finite"):
+        env.step(np.array([math.nan, 0.0, 0.0]))
+    with pytest.raises(InputError, match="3 numbers"):
+        env.step(np.zeros(4))
