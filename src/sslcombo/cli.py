@@ -24,6 +24,7 @@ SUBCOMMANDS = {
     "ai": ("sslcombo.protocol.cli:ai", "Our AI as a standalone team process on the SSL protocols."),
     "calibrate": ("sslcombo.calibration.cli:calibrate", "Measure a test bed's ball, kickers, redirect and robots."),
     "view": ("sslcombo.viewer.cli:view", "Start the web viewer."),
+    "gym": ("sslcombo.gym.cli:gym", "Gymnasium environments: evaluate policies on them, train one."),
 }
 
 
