@@ -14,7 +14,7 @@ the parameters by fixed-point iteration until they match the ``TwoPhaseBall`` (w
 from __future__ import annotations
 
 import functools
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import mujoco
 import numpy as np
@@ -112,13 +112,18 @@ def _solve(ball: TwoPhaseBall, dt: float, mu_s: float, k: float, iterations: int
     return None, best
 
 
-@functools.lru_cache(maxsize=64)
 def calibrate(ball: TwoPhaseBall, dt: float = 0.001) -> BallPhysics:
-    """Calibrated MuJoCo ball parameters for ``ball`` at physics step ``dt`` [s] (cached).
+    """Calibrated MuJoCo ball parameters for ``ball`` at physics step ``dt`` [s] (cached on the
+    ball's figures, not its name: the plants of a profile that fixes the ball share one).
 
     The plain fixed-point iteration converges for most balls in a few steps; where the sliding
     and the switch pull against each other (strong rolling friction beside weak sliding) it
     oscillates, and a damped iteration from its best point takes over."""
+    return _calibrated(replace(ball, name=""), float(dt))
+
+
+@functools.lru_cache(maxsize=64)
+def _calibrated(ball: TwoPhaseBall, dt: float) -> BallPhysics:
     k0 = max(1.0 / ball.k_switch - 1.0, 0.05)
     found, best = _solve(ball, dt, 1.3 * ball.acc_slide / G, k0, 12, 1.0)
     for relax in (0.5, 0.25):
