@@ -105,7 +105,7 @@ def test_the_hand_made_skill_redirects_and_standing_still_does_not():
             obs, _ = env.reset(seed=seed)
             total = 0.0
             while True:
-                obs, r, term, trunc, info = env.step(policy(obs))
+                obs, r, term, trunc, info = env.step(policy(obs, env.unwrapped.view()))
                 total += r
                 if term or trunc:
                     break
@@ -113,6 +113,37 @@ def test_the_hand_made_skill_redirects_and_standing_still_does_not():
             if info["is_success"]:
                 assert total > 1.0  # the success's 1 and the shaped approach and aim
     assert wins == {"hand-made": 2, "still": 0}
+
+
+def _reachable(root, limit=50_000):
+    """Every object reachable from ``root`` through attributes, slots and containers."""
+    seen, stack = {}, [root]
+    while stack and len(seen) < limit:
+        o = stack.pop()
+        if id(o) in seen or isinstance(o, (str, bytes, int, float, type)) or o is None:
+            continue
+        seen[id(o)] = o
+        if isinstance(o, dict):
+            stack += [*o.keys(), *o.values()]
+        elif isinstance(o, (list, tuple, set)):
+            stack += list(o)
+        else:
+            stack += list(getattr(o, "__dict__", {}).values())
+            stack += [getattr(o, n) for c in type(o).__mro__ for n in getattr(c, "__slots__", ()) if hasattr(o, n)]
+            stack += [c.cell_contents for c in (getattr(o, "__closure__", None) or ()) if c.cell_contents is not None]
+    return list(seen.values())
+
+
+def test_the_hand_made_policy_holds_nothing_of_the_simulator():
+    env = OneTwoThreeEnv(plant="varied")
+    policy = make_policy("hand-made", env)
+    obs, _ = env.reset(seed=2)
+    for _ in range(40):
+        obs, *_ = env.step(policy(obs, env.view()))
+    found = _reachable(policy)
+    assert any(type(o).__name__ == "RedirectCourse" for o in found)  # the walk does reach the skills
+    sim = {id(env.setup.sim), id(env.setup.plant), id(env.setup.sim.config), id(env)}
+    assert not [o for o in found if id(o) in sim or type(o).__module__.startswith("sslcombo.sim")]
 
 
 def test_bad_options_and_actions_are_refused_by_name():

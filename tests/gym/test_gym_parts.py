@@ -76,3 +76,31 @@ def test_a_touch_of_c_is_judged_at_once():
     cr = Crossing(0.0, np.array([0.0, 0.0]), prof)
     assert cr.observe(0.1, np.array([0.5, 0.0]), np.array([1.0, 0.0])) is None
     assert cr.observe(0.2, np.array([0.8, 0.12]), np.array([1.0, 0.0]), touched=True) is False
+
+
+def test_an_evaluation_counts_trial_for_trial_and_writes_its_record(tmp_path):
+    import json
+
+    from sslcombo.gym.evaluate import evaluate, write
+
+    e = evaluate("redirect", "still", episodes=2, seed=3, plant="exact")
+    assert e["success"] == 0 and e["ci95"][0] == 0.0 and sum(e["outcomes"].values()) == 2
+    assert [r["seed"] for r in e["episodes_detail"]] == [3, 4]
+    doc = json.loads(write([e], tmp_path / "ev.json").read_text())
+    assert doc["format"] == "sslcombo-gym-evaluation" and len(doc["code"]) == 16 and doc["entries"][0]["policy"] == "still"
+    with pytest.raises(ConfigError, match="unknown environment 'nope'"):
+        evaluate("nope", "still", episodes=1, seed=0)
+    with pytest.raises(ConfigError, match="unknown policy 'clever'"):
+        evaluate("redirect", "clever", episodes=1, seed=0, plant="exact")
+
+
+def test_training_without_the_train_extra_says_how_to_get_it(monkeypatch, tmp_path):
+    import sys
+
+    from sslcombo.gym.train import train
+
+    monkeypatch.setitem(sys.modules, "stable_baselines3", None)  # as if not installed
+    with pytest.raises(ConfigError, match=r"sslcombo\[train\]"):
+        train("sslcombo/Redirect-v0", tmp_path / "m.zip", steps=10)
+    with pytest.raises(ConfigError, match="must end in .zip"):
+        train("sslcombo/Redirect-v0", tmp_path / "m.pt", steps=10)

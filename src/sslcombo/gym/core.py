@@ -40,6 +40,8 @@ from ..runner.setup import ROLE_IDS
 from ..scenario import OpponentSpec, Placement, load_scenario
 from ..sim.engines import CONTROL_DT
 from ..sim.plant import plant_profile_names, plant_seed
+from ..world.state import WorldState
+from ..stp.params import PlayParams
 from ..stp.skills.base import SkillContext, command
 from ..stp.skills.pass_to_point import PassState, PassToPoint
 from . import observation as ob
@@ -54,6 +56,21 @@ SETTLED_TURN = 0.5  #: [rad/s] ... and turn slower than this (as the play's A wa
 MAX_WAIT = 1.0  #: [s] ... or at the latest this long after the layout's pass delay
 W_APPROACH = 0.1  #: [1/m] shaping: the ball coming closer to B's kicker before B's kick
 W_AIM = 0.3  #: shaping: cosine of a kick's direction error (B: towards C's kicker; C: the goal)
+
+
+@dataclass(frozen=True, slots=True)
+class AgentView:
+    """What a hand-made policy may know at a step: our world model's state and what our AI
+    believes, never the simulator or its plant (``policies.HandMadePolicy`` reads only this)."""
+
+    world: WorldState  #: our world model's state at the observation
+    episode: int  #: the environment's reset count (a new value: a new episode)
+    roles: tuple  #: the commanded roles, in the action's order
+    ids: dict  #: role -> our robot id
+    layout: Layout  #: where A, B, C started
+    ball_start: tuple  #: [m] the ball at A's kicker at the start
+    skill: SkillContext  #: our robots' nominal profile, ball and redirect model
+    params: PlayParams  #: our play's parameters (kick speeds, control modes)
 
 
 @dataclass(frozen=True, slots=True)
@@ -119,6 +136,7 @@ class PlayEnv(gymnasium.Env):
         self.layout: Layout | None = None
         self.skill_context: SkillContext | None = None  #: what our AI believes (nominal models)
         self.episode_seed: int | None = None
+        self.episodes = 0  #: resets so far
         self._done = True
 
     # -- hooks of the environments ---------------------------------------------------------
@@ -190,6 +208,7 @@ class PlayEnv(gymnasium.Env):
         self._aimed: set = set()  #: roles whose kick's aim term was paid
         self._t = 0.0
         self._done = False
+        self.episodes += 1
         self._warm_up()
         self.begin()
         info = {"episode_seed": self.episode_seed, "plant": cfg.plant, "plant_seed": ps, "layout": lay.to_dict()}
@@ -290,6 +309,13 @@ class PlayEnv(gymnasium.Env):
                             failure=None if success else "missed_redirect")
             info["is_success"] = bool(success)
         return self.observe(), float(reward), bool(terminated), bool(truncated), info
+
+    def view(self) -> AgentView:
+        """What a hand-made policy may know now (see ``AgentView``)."""
+        if self.setup is None:
+            raise StateError("no episode yet: call reset() first")
+        return AgentView(self.world, self.episodes, self.roles, dict(self.ids), self.layout, self.setup.poses.ball,
+                         self.skill_context, self.setup.team.ctx.params)
 
     # -- for the environments ---------------------------------------------------------------
     def kick_of(self, role: str):

@@ -55,7 +55,7 @@ def run_episode(env, policy, seed: int) -> dict:
     obs, info = env.reset(seed=seed)
     total, steps = 0.0, 0
     while True:
-        obs, r, term, trunc, info = env.step(policy(obs))
+        obs, r, term, trunc, info = env.step(policy(obs, env.unwrapped.view()))
         total += r
         steps += 1
         if term or trunc:

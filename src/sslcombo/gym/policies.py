@@ -5,9 +5,10 @@ redirect skill (``RedirectCourse``: go to the spot pre-aimed, meet the pass, tur
 sends it to C, kick on contact) towards C's contact point; in ``sslcombo/OneTwoThree-v0`` C holds
 its spot pre-aimed for the shot (``PositionForShot``) until B has kicked, then runs the same skill
 at the goal (``ReceiveAndRedirect`` as "shoot"), as ``stp.plays.attack.OneTwoThreePlay`` builds
-them. It reads the environment's ``world`` (our world model's state: what the observation is
-made of, never the truth) and what our AI believes (``skill_context``), and turns each command
-into the action that asks for it. ``StillPolicy`` stands still (the kicker stays armed: what a
+them. It is called with the observation and the environment's ``view()`` (``core.AgentView``: our
+world model's state, which the observation is made of, and what our AI believes; never the
+simulator), and turns each command into the action that asks for it. Every policy here is
+called ``policy(observation, view)``. ``StillPolicy`` stands still (the kicker stays armed: what a
 pass that hits B's kicker does by itself); ``RandomPolicy`` samples the action space.
 """
 
@@ -31,18 +32,17 @@ class HandMadePolicy:
     """Our redirect skill as a policy of a gym environment (see the module docstring)."""
 
     def __init__(self, env) -> None:
-        self.env = env.unwrapped
-        self._setup = None
+        p = env.unwrapped.profile
+        self.limits = (p.max_speed, p.max_angular_speed)  #: [m/s], [rad/s]: an action's 1
+        self._episode = None
 
-    def _begin(self) -> None:
-        u = self.env
-        ctx, params = u.skill_context, u.setup.team.ctx.params
+    def _begin(self, v) -> None:
+        ctx, params = v.skill, v.params
         ball = ctx.ball
-        b_spot, c_spot = np.array(u.layout.b), np.array(u.layout.c)
-        ball0 = np.array(u.setup.poses.ball)
-        arrive_b = float(ball.speed_after_distance(params.pass_speed, float(np.hypot(*(b_spot - ball0)))))
+        b_spot, c_spot = np.array(v.layout.b), np.array(v.layout.c)
+        arrive_b = float(ball.speed_after_distance(params.pass_speed, float(np.hypot(*(b_spot - np.array(v.ball_start))))))
         self.c = None
-        if "C" in u.roles:
+        if "C" in v.roles:
             r = ctx.profile.radius + ball.radius
 
             def goal(w):
@@ -54,28 +54,26 @@ class HandMadePolicy:
             self.c_hold = PositionForShot(self.c)
             target = Every(self.c.contact_point, AIM_REFRESH)
         else:
-            offset = ctx.contact_offset
-            standing = np.array(u.layout.c)
+            offset, c_id = ctx.contact_offset, v.ids["C"]
 
             def target(w):  # C stands still, facing B: its kicker as our world model sees it
-                p = ob.contact_point(w.our(u.ids["C"]), offset)
-                return standing if p is None else p
+                p = ob.contact_point(w.our(c_id), offset)
+                return c_spot if p is None else p
         self.b = RedirectCourse(ctx, b_spot, target, lambda w: np.asarray(w.ball.pos, dtype=float),
                                 params.redirect_speed, params.b_control, arrive_b)
-        self._setup = u.setup
+        self._episode = v.episode
 
     def _action(self, c: RobotCommand) -> list[float]:
-        p = self.env.profile
-        return [c.forward / p.max_speed, c.left / p.max_speed, c.angular / p.max_angular_speed]
+        v, w = self.limits
+        return [c.forward / v, c.left / v, c.angular / w]
 
-    def __call__(self, observation) -> np.ndarray:
-        u = self.env
-        if self._setup is not u.setup:
-            self._begin()
-        w = u.world
+    def __call__(self, observation, view) -> np.ndarray:
+        if self._episode != view.episode:
+            self._begin(view)
+        w = view.world
         out = []
-        for role in u.roles:
-            robot = w.our(u.ids[role])
+        for role in view.roles:
+            robot = w.our(view.ids[role])
             if robot is None:
                 out += [0.0, 0.0, 0.0]
                 continue
@@ -95,7 +93,7 @@ class StillPolicy:
     def __init__(self, env) -> None:
         self.shape = env.action_space.shape
 
-    def __call__(self, observation) -> np.ndarray:
+    def __call__(self, observation, view=None) -> np.ndarray:
         return np.zeros(self.shape, dtype=np.float32)
 
 
@@ -105,7 +103,7 @@ class RandomPolicy:
     def __init__(self, env) -> None:
         self.space = env.action_space
 
-    def __call__(self, observation) -> np.ndarray:
+    def __call__(self, observation, view=None) -> np.ndarray:
         return self.space.sample()
 
 

@@ -108,5 +108,5 @@ class ModelPolicy:
             raise ConfigError(f"model {str(p)!r} observes {self.model.observation_space.shape}, the environment "
                               f"{env.observation_space.shape}: it was trained on another environment")
 
-    def __call__(self, observation):
+    def __call__(self, observation, view=None):
         return self.model.predict(observation, deterministic=True)[0]
