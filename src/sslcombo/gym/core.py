@@ -132,7 +132,9 @@ class PlayEnv(gymnasium.Env):
         self.observation_space = spaces.Box(-ob.LIMIT, ob.LIMIT, (ob.size(n),), np.float32)
         self.feature_names = ob.names(self.roles)
         self.setup = None  #: the running episode's ``runner.episode.EpisodeSetup``
-        self.world = None  #: our world model's state at the last observation (what a policy may use)
+        self.world = None  #: our world model's state at the last observation (``view()`` gives it to a policy)
+        self.scenario = None  #: the running episode's scenario
+        self.ids = dict(ROLE_IDS)  #: role -> our robot id
         self.layout: Layout | None = None
         self.skill_context: SkillContext | None = None  #: what our AI believes (nominal models)
         self.episode_seed: int | None = None
@@ -194,7 +196,6 @@ class PlayEnv(gymnasium.Env):
         self.scenario = s
         self.setup = setup = build(s, self.episode_seed, ps)
         self.skill_context = setup.team.ctx.skill
-        self.ids = dict(ROLE_IDS)
         self._ref = EpisodeReferee(timeout=s.timeout, kicker_offset=setup.ours.kicker_offset, team="blue")
         self._ref.set_play("123", self.ids)
         u = np.array(setup.poses.ball) - b
