@@ -355,6 +355,138 @@ def bangbang_bounds(X, Y, P, V, A, B, VM, reach, reaction, tb, lbm, shx, shy, ne
                 lbm[k, i] = sym_time(Ls, u, vcap, a) + reaction - tb[i]
 
 
+@nb.njit(cache=True, error_model="numpy", inline="always")
+def _bb_lower(dx, dy, vx, vy, vcap, a):
+    """Lower bound of a ``bang-bang`` time over (dx, dy) from velocity (vx, vy), to rest (see ``bangbang_lower``)."""
+    L = math.sqrt(dx * dx + dy * dy)
+    if L <= 0.0:
+        return 0.0
+    u = (vx * dx + vy * dy) / L
+    w = abs(vx * dy - vy * dx) / L
+    return max(sym_time(L, u, vcap, a), (1.0 + math.sqrt(2.0)) * w / a)
+
+
+@nb.njit(cache=True, error_model="numpy", inline="always")
+def _bb_reach(t, s0, vcap, a):
+    """[m] No farther than this can a robot at speed ``s0`` get in time ``t`` with |acc| <= a and speed
+    <= vcap: a point beyond it has ``_bb_lower`` > t (no sqrt: compare squared distances)."""
+    return min(vcap * t, s0 * t + 0.5 * a * t * t)
+
+
+@nb.njit(cache=True, error_model="numpy")
+def bangbang_lower(X, Y, P, V, A, B, VM, lb):
+    """(K, N) lower bounds of each robot's ``bang-bang`` time to each point (X[i], Y[i]), at rest.
+
+    With a = max(acc, brake) and vcap = sqrt(|v0|^2 + vmax^2) (the synchronised 2D trajectory's
+    acceleration and speed norms never exceed these), the larger of: ``sym_time`` along the line
+    to the point from the velocity component towards it (the bound of ``bangbang_bounds``), and
+    (1 + sqrt 2) |w| / a for the component w across the line, which must be stopped and undone
+    (stop in |w| / a, return the w^2 / 2a from rest in at least sqrt 2 |w| / a).
+    """
+    for k in range(A.size):
+        a = max(A[k], B[k])
+        vcap = math.sqrt(V[k, 0] * V[k, 0] + V[k, 1] * V[k, 1] + VM[k] * VM[k])
+        for i in range(X.size):
+            lb[k, i] = _bb_lower(X[i] - P[k, 0], Y[i] - P[k, 1], V[k, 0], V[k, 1], vcap, a)
+
+
+@nb.njit(cache=True, error_model="numpy")
+def bangbang_guess(X, Y, P, V, A, B, VM, guess):
+    """Per point, the robot with the smallest ``bangbang_lower`` bound (a heuristic first choice of
+    the branch-and-bound: exactness never depends on it). The previous point's choice is tried
+    first (neighbouring cells mostly share it); ``_bb_reach`` then skips most other robots
+    without computing their bound."""
+    K = A.size
+    acc = np.empty(K)
+    vcap = np.empty(K)
+    s0 = np.empty(K)
+    for k in range(K):
+        acc[k] = max(A[k], B[k])
+        s0[k] = math.sqrt(V[k, 0] * V[k, 0] + V[k, 1] * V[k, 1])
+        vcap[k] = math.sqrt(s0[k] * s0[k] + VM[k] * VM[k])
+    g = 0
+    for i in range(X.size):
+        low = _bb_lower(X[i] - P[g, 0], Y[i] - P[g, 1], V[g, 0], V[g, 1], vcap[g], acc[g])
+        first = g
+        for k in range(K):
+            if k == first:
+                continue
+            dx = X[i] - P[k, 0]
+            dy = Y[i] - P[k, 1]
+            reach = _bb_reach(low, s0[k], vcap[k], acc[k])
+            if dx * dx + dy * dy < reach * reach:
+                b = _bb_lower(dx, dy, V[k, 0], V[k, 1], vcap[k], acc[k])
+                if b < low:
+                    low = b
+                    g = k
+        guess[i] = g
+
+
+@nb.njit(cache=True, error_model="numpy")
+def group_cells(guess, K, X, Y, order, ends, T):
+    """Points grouped by their guessed robot (counting sort): ``order`` the point indices, robot k's
+    at ``order[ends[k-1]:ends[k]]``, ``T`` their coordinates (N, 2) in that order."""
+    ends[:] = 0
+    for i in range(guess.size):
+        ends[guess[i]] += 1
+    for k in range(1, K):
+        ends[k] += ends[k - 1]
+    pos = np.empty(K, dtype=np.int64)
+    for k in range(K):
+        pos[k] = ends[k - 1] if k else 0
+    for i in range(guess.size):
+        j = pos[guess[i]]
+        order[j] = i
+        T[j, 0] = X[i]
+        T[j, 1] = Y[i]
+        pos[guess[i]] += 1
+
+
+@nb.njit(cache=True, error_model="numpy")
+def open_cells(X, Y, px, py, vx, vy, vmax, acc, brake, best, guess, k, slack, cells, T):
+    """The points where robot ``k`` (at (px, py) with (vx, vy) and its limits) could still beat or
+    tie ``best``, leaving out those where it was the first guess (already merged): their indices
+    in ``cells``, coordinates in ``T`` (N, 2); returns their count.
+
+    A point is closed when the robot's lower bound ``b`` has ``b (1 - slack) > best (1 + slack)``:
+    its time there is then strictly above ``best`` even after rounding to float32 (``slack``
+    covers that and the bound's own rounding), so skipping it changes neither time nor winner.
+    """
+    a = max(acc, brake)
+    s0 = math.sqrt(vx * vx + vy * vy)
+    vcap = math.sqrt(s0 * s0 + vmax * vmax)
+    shrink = 1.0 - slack
+    n = 0
+    for i in range(best.size):
+        if guess[i] == k:
+            continue
+        lim = best[i] * (1.0 + slack)
+        dx = X[i] - px
+        dy = Y[i] - py
+        reach = _bb_reach(lim / shrink, s0, vcap, a)
+        if dx * dx + dy * dy > reach * reach * (1.0 + slack):
+            continue
+        if _bb_lower(dx, dy, vx, vy, vcap, a) * shrink > lim:
+            continue
+        cells[n] = i
+        T[n, 0] = X[i]
+        T[n, 1] = Y[i]
+        n += 1
+    return n
+
+
+@nb.njit(cache=True, error_model="numpy")
+def merge_cells(t, cells, best, bidx, ident):
+    """Merge one robot's times ``t`` at ``cells`` into a team's minima: a strictly smaller time, or an
+    equal one from a robot earlier in the team's list, wins (the order-independent form of the
+    running minimum in list order)."""
+    for j in range(cells.size):
+        i = cells[j]
+        if t[j] < best[i] or (t[j] == best[i] and ident < bidx[i]):
+            best[i] = t[j]
+            bidx[i] = ident
+
+
 @nb.njit(cache=True, error_model="numpy")
 def _exact_row(model, k, P, V, A, B, VM, X, Y, out, C):
     if model == 0:

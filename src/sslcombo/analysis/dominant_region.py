@@ -37,6 +37,8 @@ from ..geometry.field import Field
 from . import _kernels
 from .arrival import RobotMotion, arrival_times, check_model
 
+#: relative slack of the bang-bang branch-and-bound's skip test (float32 rounding and the bound's own)
+BOUND_SLACK = 1e-6
 #: extra float64 arrays per cell the numpy backend keeps alive at its peak (for the memory check)
 _NUMPY_TEMPS = 16
 
@@ -233,22 +235,50 @@ def dominant_region_map(field: Field | None, ours: Sequence[RobotMotion], theirs
 
 
 def _bangbang_map(xs, ys, ours, theirs, dt):
-    """bang-bang: each robot's times over all cells from ``motion.bangbang.time_to_reach``, merged."""
+    """bang-bang: each team's minimum by branch-and-bound over its robots, times from ``motion.bangbang``.
+
+    Per team, every robot gets a cheap lower bound of its time at every cell
+    (``_kernels.bangbang_lower``); each cell first takes the exact time of the robot with the
+    smallest bound, then every other robot whose bound could still beat (or tie) the best so far.
+    Times are exact (``time_to_reach`` gives each target the same bits whichever others it is
+    computed with), a skipped robot is strictly slower, and ties go to the earlier robot of the
+    list, so the map is bit for bit the one of evaluating every robot at every cell.
+    """
     from ..motion.bangbang import time_to_reach
 
     gx, gy = np.meshgrid(xs, ys)
-    pts = np.stack([gx.ravel(), gy.ravel()], axis=-1)
-    n = pts.shape[0]
-    inf = np.array(np.inf, dtype=dt)
+    X, Y = gx.ravel(), gy.ravel()
+    n = X.size
+    cells = np.empty(n, dtype=np.int64)
+    T = np.empty((n, 2))
     best = []
     for team in (ours, theirs):
-        b = np.full(n, inf, dtype=dt)
+        b = np.full(n, np.inf, dtype=dt)
         idx = np.full(n, -1, dtype=np.int16)
-        for i, r in enumerate(team):
-            t = time_to_reach(r.pos, r.vel, pts, r.vmax, r.acc, r.brake).astype(dt)
-            _kernels.merge_team(t, b, idx, np.int16(i))
+        if team:
+            k = len(team)
+            P, V, A, B, VM = robot_arrays(team, np.float64, "bang-bang")
+            guess = np.empty(n, dtype=np.int64)
+            _kernels.bangbang_guess(X, Y, P, V, A, B, VM, guess)
+            ends = np.empty(k, dtype=np.int64)
+            _kernels.group_cells(guess, k, X, Y, cells, ends, T)
+            for i, r in enumerate(team):  # each cell's most promising robot
+                lo, hi = (ends[i - 1] if i else 0), ends[i]
+                if hi > lo:
+                    t = time_to_reach(r.pos, r.vel, T[lo:hi], r.vmax, r.acc, r.brake).astype(dt)
+                    _kernels.merge_cells(t, cells[lo:hi], b, idx, np.int16(i))
+            for i, r in enumerate(team):  # the others, where they could still win
+                m = _kernels.open_cells(X, Y, P[i, 0], P[i, 1], V[i, 0], V[i, 1], VM[i], A[i], B[i], b, guess, i,
+                                        BOUND_SLACK, cells, T)
+                if m:
+                    t = time_to_reach(r.pos, r.vel, T[:m], r.vmax, r.acc, r.brake).astype(dt)
+                    _kernels.merge_cells(t, cells[:m], b, idx, np.int16(i))
         best.append((b, idx))
-    shape = (ys.size, xs.size)
+    return _finish(best, (ys.size, xs.size), dt)
+
+
+def _finish(best, shape, dt):
+    """(time, margin, winner, ours) arrays of ``shape`` from the two teams' (minimum, index) pairs."""
     time = np.empty(shape, dtype=dt)
     margin = np.empty_like(time)
     winner = np.empty(shape, dtype=np.int16)
@@ -256,6 +286,28 @@ def _bangbang_map(xs, ys, ours, theirs, dt):
     (bo, io), (bt, it) = best
     _kernels.finish_map(bo, io, bt, it, time.reshape(-1), margin.reshape(-1), winner.reshape(-1), win_ours.reshape(-1))
     return time, margin, winner, win_ours
+
+
+def bangbang_map_full(xs, ys, ours, theirs, dt=np.float64):
+    """The ``bang-bang`` team minima without the branch-and-bound: every robot at every cell.
+
+    The reference the branch-and-bound is tested bit-identical against (and the benchmark's
+    baseline); returns (time, margin, winner, ours) like the map's arrays.
+    """
+    from ..motion.bangbang import time_to_reach
+
+    gx, gy = np.meshgrid(xs, ys)
+    pts = np.stack([gx.ravel(), gy.ravel()], axis=-1)
+    n = pts.shape[0]
+    best = []
+    for team in (ours, theirs):
+        b = np.full(n, np.inf, dtype=dt)
+        idx = np.full(n, -1, dtype=np.int16)
+        for i, r in enumerate(team):
+            t = time_to_reach(r.pos, r.vel, pts, r.vmax, r.acc, r.brake).astype(dt)
+            _kernels.merge_team(t, b, idx, np.int16(i))
+        best.append((b, idx))
+    return _finish(best, (ys.size, xs.size), dt)
 
 
 def _numpy_map(xs, ys, ours, theirs, model, dt):
