@@ -4,8 +4,10 @@ Division A field (12 x 9 m), 22 robots (11 a side, random positions and velociti
 ``modern`` profile), every arrival-time model, maps at 5 cm and 1 cm in float32 and float64:
 ms per map (best of several runs), ns per robot-cell, and the ratio to the straightforward
 reference implementation (``backend="numpy"``: numpy over all cells, one robot at a time; for
-``bang-bang`` both backends take the times from ``motion.bangbang.time_to_reach``, so the ratio
-is about 1) measured in the same run; ``bang-bang`` in float32 still computes in float64. Then the
+``bang-bang`` both backends take the times from ``motion.bangbang.time_to_reach``; the numba
+backend's branch-and-bound skips the robots that cannot win a cell) measured in the same run;
+``bang-bang`` in float32 still computes in float64. A line per dtype then compares the bang-bang
+branch-and-bound with every robot at every cell (CPU time; and checks the maps are bit-identical). Then the
 ball-aware pass test (``pass_is_safe``, one call per pass, and ``passes_are_safe``, batched)
 and the geometric test, per candidate pass.
 
@@ -27,7 +29,7 @@ import time  # noqa: E402
 import numpy as np  # noqa: E402
 
 from sslcombo.analysis.arrival import RobotMotion  # noqa: E402
-from sslcombo.analysis.dominant_region import dominant_region_map  # noqa: E402
+from sslcombo.analysis.dominant_region import bangbang_map_full, dominant_region_map  # noqa: E402
 from sslcombo.analysis.passing import pass_is_safe, pass_lines_in_region, passes_are_safe  # noqa: E402
 from sslcombo.geometry.field import load_field  # noqa: E402
 from sslcombo.profiles import load_robot_profile  # noqa: E402
@@ -51,6 +53,17 @@ def _best(fn, repeats, warm=True):
         t0 = time.perf_counter()
         fn()
         times.append(time.perf_counter() - t0)
+    return min(times)
+
+
+def _cpu_best(fn, repeats):
+    """Best CPU time [s] of this process over ``repeats`` calls (less disturbed than wall clock)."""
+    fn()
+    times = []
+    for _ in range(repeats):
+        t0 = time.process_time()
+        fn()
+        times.append(time.process_time() - t0)
     return min(times)
 
 
@@ -87,6 +100,16 @@ def main() -> None:
                       f"{1e9 * t / (cells * n_rob):>15.2f}{ref}", flush=True)
     print("reference target for 'paper' (compiled AVX2 kernel): ~0.7 ns per robot-cell, ~0.7 ms/map at 5 cm, "
           "~16 ms at 1 cm")
+    # bang-bang: the branch-and-bound against every robot at every cell (the same compiled times)
+    for dt in (np.float32, np.float64):
+        m = dominant_region_map(field, ours, theirs, 0.05, "bang-bang", dtype=dt)
+        full = bangbang_map_full(m.xs, m.ys, ours, theirs, dt)
+        same = all(np.array_equal(a, b) for a, b in zip((m.time, m.margin, m.winner, m.ours), full))
+        t_bb = _cpu_best(lambda: dominant_region_map(field, ours, theirs, 0.05, "bang-bang", dtype=dt), 5)
+        t_full = _cpu_best(lambda: bangbang_map_full(m.xs, m.ys, ours, theirs, dt), 3)
+        print(f"bang-bang 5 cm {np.dtype(dt).name}: branch-and-bound {1e3 * t_bb:.1f} ms CPU vs every robot at every "
+              f"cell {1e3 * t_full:.1f} ms -> {t_full / t_bb:.1f}x, maps bit-identical: {same} "
+              f"(issue 17: 163 ms -> 20 ms needs >= 8.2x)")
 
     # pass tests, per candidate
     ball = load_ball()
