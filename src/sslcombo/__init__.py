@@ -5,3 +5,7 @@ with a MuJoCo-based embedded simulator and the league's network protocols.
 """
 
 __version__ = "0.1.0"
+
+from .cache import use_user_cache  # noqa: E402  (numba's cache directory: before numba is imported)
+
+use_user_cache()

@@ -7,6 +7,7 @@ Subcommands live next to the code they drive and are imported only when used, so
 from __future__ import annotations
 
 import importlib
+import sys
 
 import click
 
@@ -57,10 +58,19 @@ class LazyGroup(click.Group):
             formatter.write_dl(rows)
 
 
+#: subcommands that run compiled kernels: the first one on a fresh install compiles them, saying so
+COMPILING = ("demo-pass", "figure", "reproduce", "run", "study", "episode", "sim", "ai", "calibrate")
+
+
 @click.group(cls=LazyGroup)
 @click.version_option(__version__, prog_name="sslcombo")
-def main() -> None:
+@click.pass_context
+def main(ctx) -> None:
     """sslcombo: cooperative passing and shooting for the RoboCup Small Size League."""
+    if ctx.invoked_subcommand in COMPILING and "--help" not in sys.argv:
+        from .kernels import ensure_compiled
+
+        ensure_compiled()
 
 
 if __name__ == "__main__":
