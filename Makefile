@@ -16,6 +16,7 @@ $(BIN)/python:
 
 $(STAMP): $(BIN)/python pyproject.toml
 	$(BIN)/pip install --quiet -e .
+	$(BIN)/python -m sslcombo.kernels  # compile the numba kernels into the user's cache now, not at the first run
 	touch $@
 
 $(TEST_STAMP): $(BIN)/python pyproject.toml
