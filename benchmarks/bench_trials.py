@@ -5,8 +5,11 @@ as a baseline measured in the same run, steps the bare simulator (no AI, no worl
 the same simulated time as the trials took. Prints trials/min, the parallel speed-up and the
 share of a trial's time that is not the simulator.
 
+Then, as ``sslcombo reproduce`` runs them, the three shipped experiments one after the other on
+one pool of all workers (the pool and its warm workers reused: start-up paid once).
+
 Usage: .venv/bin/python benchmarks/bench_trials.py [--trials N] [--scenario NAME]
-Target (issue 6): >= 500 trials/min on all cores of the 2-core reference machine.
+Target (issue 17): >= 1000 trials/min on all cores of the 2-core reference machine (issue 6: 500).
 """
 
 from __future__ import annotations
@@ -38,6 +41,23 @@ def timed_run(s, trials, workers):
     return ts, wall, cpu
 
 
+def reused_pool(trials, workers):
+    """(trials run, wall seconds) of the three shipped experiments on one backend, as ``reproduce`` does."""
+    from sslcombo.experiments.backends import make_backend
+
+    be = make_backend("local", workers)
+    n = 0
+    try:
+        with tempfile.TemporaryDirectory() as d:
+            t0 = time.perf_counter()
+            for name in ("experiment-1", "experiment-2", "experiment-3"):
+                n += len(run_trials(load_scenario(name), f"{d}/{name}", trials=trials, backend=be, fresh=True).records)
+            wall = time.perf_counter() - t0
+    finally:
+        be.close()
+    return n, wall
+
+
 def bare_simulator(s, steps: int) -> float:
     """Seconds to step the simulator of ``s`` ``steps`` control periods with no commands."""
     from sslcombo.runner.episode import build
@@ -59,6 +79,7 @@ def main() -> None:
     load0 = os.getloadavg()[0]
     one, wall1, cpu1 = timed_run(s, max(10, a.trials // 2), 1)
     many, wall_n, cpu_n = timed_run(s, a.trials, w)
+    n_reused, wall_reused = reused_pool(a.trials, w)
     load1 = os.getloadavg()[0]
     rate1 = len(one.records) / wall1 * 60
     rate_n = len(many.records) / wall_n * 60
@@ -72,6 +93,8 @@ def main() -> None:
           f"{sim_time / len(one.records):.2f} s simulated per trial on average")
     print(f"1 worker:           {rate1:7.0f} trials/min ({wall1:.1f} s wall, incl. start-up)")
     print(f"{w} workers:          {rate_n:7.0f} trials/min ({wall_n:.1f} s wall, incl. process start-up)")
+    print(f"{w} workers, 3 experiments on one pool: {n_reused / wall_reused * 60:7.0f} trials/min "
+          f"({n_reused} trials, {wall_reused:.1f} s wall, start-up paid once, as in reproduce)")
     print(f"parallel speed-up:  {rate_n / rate1:7.2f} x on {w} workers")
     print(f"bare simulator for the same simulated time: {bare:.2f} s vs {trial_cpu:.2f} s in trials "
           f"-> the simulator is {100 * bare / trial_cpu:.0f} % of a trial's time")
@@ -80,7 +103,9 @@ def main() -> None:
           f"{w * 60 / per_trial_cpu:.0f} trials/min if the {w} cores were idle")
     print(f"load average (1 min) before/after: {load0:.2f} / {load1:.2f} on {os.cpu_count()} cores "
           f"(other processes share the machine: wall-clock figures drop with load)")
-    print(f"target >= 500 trials/min on all workers: {'met' if rate_n >= 500 else 'NOT met'} (measured wall clock)")
+    print(f"target (issue 17) >= 1000 trials/min on {w} workers: {'met' if rate_n >= 1000 else 'NOT met'} "
+          f"(one scenario, fresh pool; {'met' if n_reused / wall_reused * 60 >= 1000 else 'NOT met'} with the pool reused; "
+          f"measured wall clock)")
 
 
 if __name__ == "__main__":

@@ -119,6 +119,34 @@ class TwoPhaseBall:
         return pos + direction * dist[..., None], direction * spd[..., None]
 
 
+    def predict_one(self, x: float, y: float, vx: float, vy: float, t: float, switch_speed=None):
+        """``predict`` for one ball and one time, in floats: (x, y, vx, vy) after ``t`` [s].
+
+        The same operations in the same order on scalars (the world model's hot path): the result
+        is bit for bit ``predict``'s, without numpy's per-call cost on 0-d arrays.
+        """
+        speed = float(np.hypot(vx, vy))
+        if speed > 1e-12:
+            m = max(speed, 1e-12)
+            dx, dy = vx / m, vy / m
+        else:
+            dx = dy = 0.0
+        v = max(speed, 0.0)
+        vs = self.k_switch * v if switch_speed is None else max(float(switch_speed), 0.0)
+        v1 = min(v, vs)
+        ts = (v - v1) / self.acc_slide
+        ds = (v * v - v1 * v1) / (2.0 * self.acc_slide)
+        t = max(float(t), 0.0)
+        if t <= ts:
+            dist = v * t - 0.5 * self.acc_slide * t * t  # ts_eff = min(t, ts) = t
+            spd = v - self.acc_slide * t
+        else:
+            tr = min(max(t - ts, 0.0), v1 / self.acc_roll)
+            dist = ds + (v1 * tr - 0.5 * self.acc_roll * tr * tr)
+            spd = max(v1 - self.acc_roll * (t - ts), 0.0)
+        return x + dx * dist, y + dy * dist, dx * spd, dy * spd
+
+
 def load_ball(name: str = "default") -> TwoPhaseBall:
     """Load packaged ball parameters (data/ball.toml)."""
     return load_named(TwoPhaseBall, "ball.toml", name, "ball model")

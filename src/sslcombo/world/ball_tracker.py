@@ -61,8 +61,7 @@ class BallTracker:
     def _predict_mean(self, x, y, vx, vy, dt):
         if dt <= 0.0 or (vx == 0.0 and vy == 0.0):
             return x, y, vx, vy
-        p, v = self.model.predict((x, y), (vx, vy), dt, self.switch_speed)
-        return float(p[0]), float(p[1]), float(v[0]), float(v[1])
+        return self.model.predict_one(x, y, vx, vy, dt, self.switch_speed)
 
     def _predict_to(self, t: float) -> None:
         f = self.f
