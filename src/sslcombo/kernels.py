@@ -38,14 +38,18 @@ def cache_dir() -> Path | None:
 
 
 def _stamp() -> str:
-    """A digest of the kernels' sources, numba's and Python's versions: a new one means new machine code."""
+    """A digest of the kernels' sources (their text, and their modification time and size, which
+    is what numba's cache index checks), numba's and Python's versions: a new one means new machine code."""
     import importlib.util
 
     import numba
 
     h = hashlib.sha1(f"{numba.__version__} {sys.version}".encode())
     for name in KERNEL_MODULES:
-        h.update(Path(importlib.util.find_spec(name).origin).read_bytes())
+        path = Path(importlib.util.find_spec(name).origin)
+        st = path.stat()
+        h.update(path.read_bytes())
+        h.update(f"{st.st_mtime} {st.st_size}".encode())
     return h.hexdigest()[:16]
 
 
