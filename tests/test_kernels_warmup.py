@@ -45,7 +45,8 @@ def test_every_module_with_kernels_is_listed():
 
 
 def test_first_run_says_it_compiles_then_is_quiet(tmp_path, monkeypatch):
-    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "numba"))
+    kernels.compiled()  # imports the kernel modules: their numba caches stay where they are
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "numba"))  # the marker's directory
     ran, said = [], []
     monkeypatch.setattr(kernels, "warm_up", lambda: ran.append(1) or {})
     assert not kernels.is_warm()
