@@ -54,7 +54,7 @@ def _vec(name, v) -> np.ndarray:
         a = np.asarray(v, dtype=float)
     except (TypeError, ValueError) as exc:
         raise InputError(f"drive {name} must be a (2,) vector, got {v!r}") from exc
-    if a.shape != (2,) or not np.all(np.isfinite(a)):
+    if a.shape != (2,) or not (math.isfinite(a[0]) and math.isfinite(a[1])):
         raise InputError(f"drive {name} must be a finite (2,) vector, got {v!r}")
     return a
 

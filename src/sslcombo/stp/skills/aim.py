@@ -28,6 +28,8 @@ from ...kick_model import RedirectModel
 from ...profiles import RobotProfile
 from ...world.ball_model import TwoPhaseBall
 
+_GRID_STEPS = np.arange(65, dtype=float)  #: the root bracketing grid of ``aim_for_kick``, in steps
+
 
 @dataclass(frozen=True, slots=True)
 class PassKick:
@@ -119,10 +121,10 @@ def _illinois(fn, a: float, b: float, fa: float, fb: float, tol: float = 1e-12) 
 
 def _inputs(v_ball, target_dir, v_contact) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     vb = np.asarray(v_ball, dtype=float)
-    if vb.shape != (2,) or not np.all(np.isfinite(vb)):
+    if vb.shape != (2,) or not (math.isfinite(vb[0]) and math.isfinite(vb[1])):
         raise InputError(f"incoming ball velocity must be a finite (2,) vector in m/s, got {v_ball!r}")
     vc = np.zeros(2) if v_contact is None else np.asarray(v_contact, dtype=float)
-    if vc.shape != (2,) or not np.all(np.isfinite(vc)):
+    if vc.shape != (2,) or not (math.isfinite(vc[0]) and math.isfinite(vc[1])):
         raise InputError(f"robot contact velocity must be a finite (2,) vector in m/s, got {v_contact!r}")
     d = _unit(np.asarray(target_dir, dtype=float), "redirect target direction")
     return vb - vc, d, vc
@@ -145,7 +147,8 @@ def aim_for_kick(model: RedirectModel, v_ball, target_dir, kick_speed: float, v_
     # physical one: the ball meets the kicker face (v.n < 0), heading nearest the target.
     k, c = model.tangential_keep, model.normal_damping + model.tangential_keep
     hi = 2.0 * (model.kick_gain * kick_speed + abs(c) * math.hypot(v[0], v[1]) + math.hypot(vc[0], vc[1])) + 1.0
-    grid = np.linspace(0.0, hi, 65)
+    grid = _GRID_STEPS * (hi / 64.0)  # np.linspace(0.0, hi, 65), bit for bit, without its overhead
+    grid[-1] = hi
     wx = grid * d[0] - vc[0] - k * v[0]
     wy = grid * d[1] - vc[1] - k * v[1]
     w = np.maximum(np.hypot(wx, wy), 1e-12)

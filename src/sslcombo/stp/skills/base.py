@@ -63,7 +63,7 @@ def require_point(name: str, p) -> np.ndarray:
         a = np.asarray(p, dtype=float)
     except (TypeError, ValueError) as exc:
         raise InputError(f"{name} must be a point (x, y) in metres, got {p!r}") from exc
-    if a.shape != (2,) or not np.all(np.isfinite(a)):
+    if a.shape != (2,) or not (math.isfinite(a[0]) and math.isfinite(a[1])):
         raise InputError(f"{name} must be a finite point (x, y) in metres, got {p!r}")
     return a
 
