@@ -8,6 +8,4 @@ from sslcombo.stp.skills import aim
 def test_grid_equals_linspace():
     rng = np.random.default_rng(3)
     for hi in np.concatenate([rng.uniform(1.0, 60.0, 20000), rng.uniform(1.0, 1.001, 2000), [1.0, 3.0, 64.0]]):
-        g = aim._GRID_STEPS * (hi / 64.0)
-        g[-1] = hi
-        assert np.array_equal(g, np.linspace(0.0, hi, 65)), hi
+        assert np.array_equal(aim._bracket_grid(hi), np.linspace(0.0, hi, 65)), hi

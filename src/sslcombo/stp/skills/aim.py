@@ -31,6 +31,14 @@ from ...world.ball_model import TwoPhaseBall
 _GRID_STEPS = np.arange(65, dtype=float)  #: the root bracketing grid of ``aim_for_kick``, in steps
 
 
+def _bracket_grid(hi: float) -> np.ndarray:
+    """``np.linspace(0.0, hi, 65)`` bit for bit (its arithmetic: i * (hi / 64), the end set to ``hi``)
+    without its per-call overhead."""
+    grid = _GRID_STEPS * (hi / 64.0)
+    grid[-1] = hi
+    return grid
+
+
 @dataclass(frozen=True, slots=True)
 class PassKick:
     """The kick of a pass from a ball at rest."""
@@ -147,8 +155,7 @@ def aim_for_kick(model: RedirectModel, v_ball, target_dir, kick_speed: float, v_
     # physical one: the ball meets the kicker face (v.n < 0), heading nearest the target.
     k, c = model.tangential_keep, model.normal_damping + model.tangential_keep
     hi = 2.0 * (model.kick_gain * kick_speed + abs(c) * math.hypot(v[0], v[1]) + math.hypot(vc[0], vc[1])) + 1.0
-    grid = _GRID_STEPS * (hi / 64.0)  # np.linspace(0.0, hi, 65), bit for bit, without its overhead
-    grid[-1] = hi
+    grid = _bracket_grid(hi)
     wx = grid * d[0] - vc[0] - k * v[0]
     wy = grid * d[1] - vc[1] - k * v[1]
     w = np.maximum(np.hypot(wx, wy), 1e-12)
