@@ -11,7 +11,7 @@ branch-and-bound with every robot at every cell (CPU time; and checks the maps a
 ball-aware pass test (``pass_is_safe``, one call per pass, and ``passes_are_safe``, batched)
 and the geometric test, per candidate pass.
 
-Usage: ``.venv/bin/python benchmarks/bench_dominant_region.py [--full] [--seed N]``; ``--full``
+Usage: ``.venv/bin/python benchmarks/bench_dominant_region.py [--full] [--seed N] [--models M ...]``; ``--full``
 also times the slow references at 1 cm (reachable-disc, bang-bang: minutes).
 """
 
@@ -71,6 +71,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--full", action="store_true", help="also time the slow references at 1 cm")
     ap.add_argument("--seed", type=int, default=2006)
+    ap.add_argument("--models", nargs="+", choices=MODELS, default=list(MODELS), help="arrival-time models to time")
     args = ap.parse_args()
     rng = np.random.default_rng(args.seed)
     field = load_field("div-a")
@@ -81,7 +82,7 @@ def main() -> None:
           f"Division A {field.length:g} x {field.width:g} m, {n_rob} robots, seed {args.seed}")
     print(f"{'model':<15}{'res':>6}{'dtype':>9}{'cells':>10}{'ms/map':>10}{'ns/robot-cell':>15}"
           f"{'reference ms':>14}{'speed-up':>10}")
-    for model in MODELS:
+    for model in args.models:
         for res in (0.05, 0.01):
             ref_ms = {}
             for dt in (np.float32, np.float64):
@@ -101,7 +102,7 @@ def main() -> None:
     print("reference target for 'paper' (compiled AVX2 kernel): ~0.7 ns per robot-cell, ~0.7 ms/map at 5 cm, "
           "~16 ms at 1 cm")
     # bang-bang: the branch-and-bound against every robot at every cell (the same compiled times)
-    for dt in (np.float32, np.float64):
+    for dt in (np.float32, np.float64) if "bang-bang" in args.models else ():
         m = dominant_region_map(field, ours, theirs, 0.05, "bang-bang", dtype=dt)
         full = bangbang_map_full(m.xs, m.ys, ours, theirs, dt)
         same = all(np.array_equal(a, b) for a, b in zip((m.time, m.margin, m.winner, m.ours), full))
@@ -122,7 +123,7 @@ def main() -> None:
     print(f"\npass tests against 11 opponents, {m} random passes of 1-5 m (mean {length.mean():.1f} m), "
           f"kick 2-6.5 m/s; microseconds per candidate pass")
     print(f"{'model':<15}{'pass_is_safe':>14}{'passes_are_safe':>17}{'geometric (batch)':>19}{'safe':>7}")
-    for model in MODELS:
+    for model in args.models:
         n_single = 60
 
         def singles():
