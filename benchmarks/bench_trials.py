@@ -62,7 +62,7 @@ def bare_simulator(s, steps: int) -> float:
     """Seconds to step the simulator of ``s`` ``steps`` control periods with no commands."""
     from sslcombo.runner.episode import build
 
-    sim = build(s, trial_seed(s.seed, 0))[0]
+    sim = build(s, trial_seed(s.seed, 0)).sim
     t0 = time.perf_counter()
     for _ in range(steps):
         sim.step([])
