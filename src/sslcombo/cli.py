@@ -59,7 +59,7 @@ class LazyGroup(click.Group):
 
 
 #: subcommands that run compiled kernels: the first one on a fresh install compiles them, saying so
-COMPILING = ("demo-pass", "figure", "reproduce", "run", "study", "episode", "sim", "ai", "calibrate")
+COMPILING = ("demo-pass", "figure", "reproduce", "run", "study", "episode", "sim", "ai", "calibrate", "view")
 
 
 @click.group(cls=LazyGroup)
