@@ -64,3 +64,18 @@ def test_warm_up_compiles_the_kernels_of_play():
                  "sim.contact_scan.touch_scan", "sim.vision.noisy_poses", "analysis._kernels.worst_margins",
                  "analysis._kernels.grid_map", "analysis._kernels.bangbang_guess"):
         assert got[f"sslcombo.{name}"] >= 1, name
+
+
+def test_cli_compiles_before_the_commands_that_run_kernels_not_for_help(monkeypatch):
+    from click.testing import CliRunner
+
+    from sslcombo.cli import main
+
+    calls = []
+    monkeypatch.setattr(kernels, "ensure_compiled", lambda *a: calls.append(1) or False)
+    runner = CliRunner()
+    assert runner.invoke(main, ["run", "--help"]).exit_code == 0
+    assert runner.invoke(main, ["figure", "dominant-region", "--help"]).exit_code == 0
+    assert calls == []
+    runner.invoke(main, ["run", "no-such-scenario.toml"])  # fails in the command, after the warm-up
+    assert calls == [1]

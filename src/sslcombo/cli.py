@@ -7,7 +7,6 @@ Subcommands live next to the code they drive and are imported only when used, so
 from __future__ import annotations
 
 import importlib
-import sys
 
 import click
 
@@ -52,6 +51,11 @@ class LazyGroup(click.Group):
             raise
         return getattr(module, attr)
 
+    def resolve_command(self, ctx, args):
+        name, cmd, rest = super().resolve_command(ctx, args)
+        ctx.meta["sslcombo.subcommand_args"] = list(rest)  # the group's callback sees whether it is --help
+        return name, cmd, rest
+
     def format_commands(self, ctx, formatter):
         rows = [(name, SUBCOMMANDS[name][1]) for name in self.list_commands(ctx)]
         with formatter.section("Commands"):
@@ -67,7 +71,7 @@ COMPILING = ("demo-pass", "figure", "reproduce", "run", "study", "episode", "sim
 @click.pass_context
 def main(ctx) -> None:
     """sslcombo: cooperative passing and shooting for the RoboCup Small Size League."""
-    if ctx.invoked_subcommand in COMPILING and "--help" not in sys.argv:
+    if ctx.invoked_subcommand in COMPILING and "--help" not in ctx.meta.get("sslcombo.subcommand_args", ()):
         from .kernels import ensure_compiled
 
         ensure_compiled()
