@@ -24,6 +24,7 @@ $(BIN)/python:
 $(STAMP): $(BIN)/python pyproject.toml $(CONSTRAINTS)
 	@echo "make: installing sslcombo into $(VENV) ($$($(BIN)/python --version))$(if $(CONSTRAINTS), with the versions of $(CONSTRAINTS))"
 	$(BIN)/pip install --quiet $(PIP_C) -e .
+	$(BIN)/python -m sslcombo.kernels  # compile the numba kernels into the user's cache now, not at the first run
 	touch $@
 
 $(TEST_STAMP): $(BIN)/python pyproject.toml $(CONSTRAINTS)
