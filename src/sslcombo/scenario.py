@@ -26,7 +26,7 @@ from .profiles import load_robot_profile, load_vision_profile
 
 B_CONTROLS = ("perpendicular", "along-pass-line")
 PLAYS = ("auto", "shoot", "direct-pass", "123")
-OPPONENT_KINDS = ("stationary-goalie", "active-goalie", "interceptor", "stationary")
+OPPONENT_KINDS = ("stationary-goalie", "active-goalie", "interceptor", "stationary", "man-marker", "pass-blocker")
 ATTACKER_ROLES = ("A", "B", "C")
 ENGINES = ("mujoco", "rsim")  #: physics engines an episode can run on
 REDIRECT_AIMS = ("settled", "spin")  #: how a calibrated AI aims a kick on a moving ball

@@ -6,7 +6,11 @@ Kinds (``KINDS``, the same as the scenario format's ``OPPONENT_KINDS``):
 - ``stationary``: any robot that stands still (``Stand``);
 - ``active-goalie``: stays between the ball and the goal it defends (``Goalie``);
 - ``interceptor``: a defender that goes to intercept every moving ball at the earliest point
-  its bang-bang motion allows (``Intercept``), and otherwise holds its start spot.
+  its bang-bang motion allows (``Intercept``), and otherwise holds its start spot;
+- ``man-marker``: intercepts too, and otherwise marks a receiver of ours, the most dangerous
+  first (``ManMark``; the k-th man-marker of the team marks the k-th receiver);
+- ``pass-blocker``: intercepts too, and otherwise stands in the passing lane from the ball to a
+  receiver (``PassBlock``; the k-th pass-blocker blocks the lane to the k-th receiver).
 
 The opponents see the world through their own ``WorldModel`` (in their frame, where they attack
 +x); their start spots are given in the simulator's world frame and converted here. Their
@@ -28,12 +32,12 @@ from ..kick_model import RedirectModel
 from ..profiles import RobotProfile
 from ..stp.play import Tactic
 from ..stp.skills.base import SkillContext
-from ..stp.tactics.defending import Goalie, Intercept
+from ..stp.tactics.defending import Goalie, Intercept, ManMark, PassBlock
 from ..stp.tactics.holding import Stand
 from ..world.ball_model import TwoPhaseBall
 from ..world.state import WorldState
 
-KINDS = ("stationary-goalie", "active-goalie", "interceptor", "stationary")  #: as the scenario format's
+KINDS = ("stationary-goalie", "active-goalie", "interceptor", "stationary", "man-marker", "pass-blocker")  #: as the scenario format's
 STATIONARY = ("stationary-goalie", "stationary")
 
 
@@ -89,6 +93,10 @@ class OpponentTeam:
                 self.tactics[i] = Stand(self.ctx)
             elif kind == "active-goalie":
                 self.tactics[i] = Goalie(self.ctx)
+            elif kind == "man-marker":
+                self.tactics[i] = ManMark(self.ctx, home_own, rank=kinds[:i].count(kind))
+            elif kind == "pass-blocker":
+                self.tactics[i] = PassBlock(self.ctx, home_own, rank=kinds[:i].count(kind))
             else:
                 self.tactics[i] = Intercept(self.ctx, home_own)
 

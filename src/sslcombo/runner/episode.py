@@ -14,8 +14,12 @@ The AIs never see it: they are built from the nominal models only, as a team sta
 has measured its robots.
 
 Randomness: one ``np.random.default_rng(seed)`` spawned into independent child generators, one
-each for the simulator (kick errors, vision noise) and the start jitter; the plant has its own
-seed (``plant_seed``). Same scenario, seed and plant seed, same episode, bit for bit.
+each for the simulator (kick errors, vision noise), the start jitter and the adaptive selector's
+choices; the plant has its own seed (``plant_seed``).
+
+With ``learner`` (a ``stp.adaptive.PlayLearner``, for ``selector = "adaptive"``) the team picks its
+play with it, and the learner is updated after the episode with what the team observes of the
+outcome: the referee's goal or no goal (``metrics["adaptive"]``). Same scenario, seed and plant seed, same episode, bit for bit.
 """
 
 from __future__ import annotations
@@ -118,7 +122,7 @@ def our_beliefs(cal, ball, ours, vision, our_ids, redirect_aim: str = "spin"):
     return cal.ball.model, redirect, response, actuation
 
 
-def build(s: Scenario, seed: int, plant_seed: int | None = None) -> EpisodeSetup:
+def build(s: Scenario, seed: int, plant_seed: int | None = None, learner=None) -> EpisodeSetup:
     """The engine on its plant, both teams' world models and AIs, and the start poses.
 
     The plant is drawn from the scenario's plant profile with ``plant_seed`` (default: ``seed``,
@@ -128,7 +132,7 @@ def build(s: Scenario, seed: int, plant_seed: int | None = None) -> EpisodeSetup
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
         raise ConfigError(f"episode seed must be an integer, got {seed!r}")
     root = np.random.default_rng(int(seed))
-    sim_rng, jitter_rng = root.spawn(2)
+    sim_rng, jitter_rng, learner_rng = root.spawn(3)
     fld = s.field
     plant_seed = int(seed) if plant_seed is None else plant_seed
     # What the AIs believe: the nominal models, as a team knows them before it measures anything;
@@ -156,8 +160,13 @@ def build(s: Scenario, seed: int, plant_seed: int | None = None) -> EpisodeSetup
     # one, or the calibrated one; never the plant's draws.
     blue_wm = WorldModel(fld, ball, our_team="blue", attack_positive_x=True, response=response)
     roles = {r: ROLE_IDS[r] for r in s.attackers}
-    team = TeamAI(fld, ours, ball, team="blue", params=play_params(s), roles=roles, redirect=redirect, dt=CONTROL_DT,
-                  actuation=actuation)
+    params = play_params(s)
+    if params.selector == "adaptive" and learner is None:
+        raise ConfigError(f"scenario {s.name!r} asks for selector 'adaptive': give the episode a PlayLearner "
+                          f"(sslcombo study selection --adapt FILE)")
+    team = TeamAI(fld, ours, ball, team="blue", params=params, roles=roles, redirect=redirect, dt=CONTROL_DT,
+                  actuation=actuation, learner=learner if params.selector == "adaptive" else None,
+                  learner_rng=learner_rng)
     opponents = OpponentTeam(fld, theirs, nominal_ball, [o.kind for o in s.opponents],
                              [(p.x, p.y) for p in poses.opponents], team="yellow", world_attacks_positive_x=False,
                              dt=CONTROL_DT)
@@ -167,7 +176,8 @@ def build(s: Scenario, seed: int, plant_seed: int | None = None) -> EpisodeSetup
     return EpisodeSetup(sim, blue_wm, team, yellow_wm, opponents, poses, ours, plant)
 
 
-def run_episode(scenario: Scenario, seed: int, *, record: bool = False, plant_seed: int | None = None) -> EpisodeResult:
+def run_episode(scenario: Scenario, seed: int, *, record: bool = False, plant_seed: int | None = None,
+                learner=None) -> EpisodeResult:
     """Run one episode of ``scenario`` with ``seed``; with ``record`` also return its recording.
 
     ``plant_seed``: which plant of the scenario's plant profile the simulator runs on (default:
@@ -177,7 +187,7 @@ def run_episode(scenario: Scenario, seed: int, *, record: bool = False, plant_se
     roles, kinds and placements; the jittered start poses and ``extra.team`` are checked here.
     """
     s = scenario
-    setup = build(s, seed, plant_seed)
+    setup = build(s, seed, plant_seed, learner)
     sim, blue_wm, team, yellow_wm, opponents, ours = (setup.sim, setup.blue_wm, setup.team, setup.yellow_wm,
                                                       setup.opponents, setup.ours)
     ref = EpisodeReferee(timeout=s.timeout, kicker_offset=ours.kicker_offset, team="blue")
@@ -219,6 +229,11 @@ def run_episode(scenario: Scenario, seed: int, *, record: bool = False, plant_se
     metrics["decisions"] = [d.to_dict() for d in team.decisions]
     metrics["plant"] = setup.plant.to_dict()
     metrics["engine"] = s.engine
+    choice = team.selector.choice
+    if choice is not None:  # the adaptive selector learns what the team saw: a goal or not
+        goal = trial_class(ref.outcome, ref.failure) == "success"
+        learner.update(choice["class"], choice["play"], goal)
+        metrics["adaptive"] = {**choice, "goal": goal, "after": learner.values(choice["class"])}
     if doc is not None:
         doc["events"] = list(ref.events)
         doc["meta"].update(outcome=ref.outcome, failure=ref.failure, play=ref.play or blue.play,

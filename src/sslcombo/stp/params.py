@@ -20,6 +20,7 @@ PASS_TESTS = ("region", "ball-aware", "both")
 SHOT_TESTS = ("geometric", "ball-aware")
 ARRIVAL_MODELS = ("paper", "reachable-disc", "bang-bang")
 C_FINISH = ("one-touch", "receive")
+SELECTORS = ("procedure", "adaptive")
 
 
 def _positive(name: str, v, *, zero_ok: bool = False) -> None:
@@ -69,6 +70,10 @@ class PlayParams:
     arrival_slack: float = 2.0  #: [s] a pass may take this much longer than predicted before the play fails
     stop_speed: float = 0.05  #: [m/s] a ball slower than this for ``stop_time`` counts as stopped
     stop_time: float = 0.3  #: [s]
+    #: "procedure": the selection procedure of sec. 4.4 (or the forced ``play``); "adaptive": a
+    #: learner (``stp.adaptive.PlayLearner``, given to the team) picks the play per attack from
+    #: the outcomes of earlier ones, and it runs as a forced play
+    selector: str = "procedure"
 
     def __post_init__(self) -> None:
         if not (isinstance(self.max_incidence, (int, float)) and 0 < self.max_incidence < math.pi / 2):
@@ -88,6 +93,7 @@ class PlayParams:
         _choice("region_model", self.region_model, ARRIVAL_MODELS)
         _choice("c_control", self.c_control, B_CONTROLS)
         _choice("c_finish", self.c_finish, C_FINISH)
+        _choice("selector", self.selector, SELECTORS)
         if self.min_pass >= self.max_pass:
             raise ConfigError(f"play parameter min_pass ({self.min_pass}) must be < max_pass ({self.max_pass})")
         if self.max_leg_ratio < 1.0:

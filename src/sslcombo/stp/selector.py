@@ -14,7 +14,10 @@ The tests are the plays' applicability conditions (``ShootPlay.applicable``: a s
 ``DirectPlay.applicable``: the pass test and a feasible one-touch shot;
 ``OneTwoThreePlay.applicable``: B's vertex with both lines passing); the selector asks them in
 the procedure's order. A forced play (``PlayParams.play``) skips the tests that would choose another play, and
-``positioning="fixed"`` keeps C and B where they stand (the spots are their positions). Every
+``positioning="fixed"`` keeps C and B where they stand (the spots are their positions). With
+``PlayParams.selector = "adaptive"`` a ``stp.adaptive.PlayLearner`` picks the play at the first
+decision of the attack, from the situation's class (``situation_class``), and that play then runs
+as a forced one (``choice`` says which, for the update after the outcome). Every
 decision is logged as a ``Decision`` (``Selector.decisions``), with the judgements it rests on.
 The judgements run only here, at decision points, never per tick.
 """
@@ -27,8 +30,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..errors import StateError
 from ..world.state import WorldState
 from . import evaluation as ev
+from .adaptive import PlayLearner, situation_class
 from .play import Play, PlayStatus
 from .plays.attack import DirectPlay, OneTwoThreePlay, ShootPlay
 from .plays.common import PlayContext
@@ -77,8 +82,16 @@ def _xy(p) -> tuple[float, float]:
 class Selector:
     """Chooses the next play whenever none is running (see the module docstring)."""
 
-    def __init__(self, ctx: PlayContext, roles: dict | None = None) -> None:
+    def __init__(self, ctx: PlayContext, roles: dict | None = None, learner: PlayLearner | None = None,
+                 rng: np.random.Generator | None = None) -> None:
+        if ctx.params.selector == "adaptive" and (learner is None or rng is None):
+            raise StateError("selector 'adaptive' needs a PlayLearner and a random generator (TeamAI(learner=..., "
+                             "learner_rng=...))")
         self.ctx = ctx
+        self.learner = learner
+        self.rng = rng
+        #: the adaptive selector's pick for this attack: {"class", "play", "values"} (None: not yet / not adaptive)
+        self.choice: dict | None = None
         self.fixed_roles = dict(roles) if roles else None
         self.phase = Phase.SELECT
         self.decisions: list[Decision] = []
@@ -113,6 +126,24 @@ class Selector:
             roles["B"] = rest[1]
         return roles
 
+    @property
+    def mode(self) -> str:
+        """The play the procedure runs: the adaptive pick, else ``PlayParams.play``."""
+        return self.choice["play"] if self.choice is not None else self.ctx.params.play
+
+    def _adapt(self, world: WorldState, roles: dict) -> None:
+        """The adaptive selector's pick for this attack (once), from what the team sees now."""
+        if self.learner is None or self.choice is not None:
+            return
+        shoot = ShootPlay(self.ctx, roles)
+        cls = situation_class(world, shoot.applicable(world))
+        values = self.learner.values(cls)
+        arm = self.learner.choose(cls, self.rng)
+        self.choice = {"class": cls, "play": arm, "values": values}
+        self._log(world, "adaptive", f"the learner picks {arm} in class {cls}", judgements={
+            "adaptive_class": cls, "adaptive_play": arm, "adaptive_values": values, "adaptive_rule":
+            self.learner.config.rule})
+
     def _ball_ready(self, world: WorldState) -> bool:
         return world.ball.status != "lost" and world.ball.speed < BALL_AT_REST
 
@@ -139,9 +170,12 @@ class Selector:
             return None
         self.roles = roles
         ball = np.asarray(world.ball.pos, dtype=float)
-        if p.play == "shoot":
+        if p.selector == "adaptive":
+            self._adapt(world, roles)
+        mode = self.mode
+        if mode == "shoot":
             return self._start(world, ShootPlay(self.ctx, roles), "shoot", "forced")
-        if p.play == "auto":
+        if mode == "auto":
             shoot = ShootPlay(self.ctx, roles)
             if shoot.applicable(world):
                 return self._start(world, shoot, "shoot", shoot.why, judgements=shoot.judgement)
@@ -160,7 +194,7 @@ class Selector:
                 return self._reschedule(world, None)
             spot = found.pos
         self.c_spot = spot
-        if p.play == "123":  # forced: B's vertex now; C and B move in the play's set-up
+        if mode == "123":  # forced: B's vertex now; C and B move in the play's set-up
             return self._start_123(world, forced=True, before={})
         self.phase = Phase.OPEN_SPACE
         if math.hypot(*(c.pos - spot)) > IN_PLACE:
@@ -170,11 +204,10 @@ class Selector:
 
     def _decide(self, world: WorldState) -> Play | None:
         """With C on its spot: the direct play if it is applicable, else the 1-2-3 shoot."""
-        p = self.ctx.params
         self.phase = Phase.SELECT
         spot = self.c_spot
         direct = DirectPlay(self.ctx, spot, self.roles)
-        if p.play == "direct-pass":
+        if self.mode == "direct-pass":
             return self._start(world, direct, "direct-pass", "forced", c_spot=_xy(spot))
         if direct.applicable(world):
             return self._start(world, direct, "direct-pass", direct.why, c_spot=_xy(spot),

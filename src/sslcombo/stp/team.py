@@ -18,6 +18,7 @@ from ..profiles import RobotProfile
 from ..world.ball_model import TwoPhaseBall
 from ..world.state import WorldState
 from .actuation import Actuation
+from .adaptive import PlayLearner
 from .params import PlayParams
 from .play import Play, PlayStatus
 from .plays.common import PlayContext
@@ -52,16 +53,20 @@ class TeamAI:
     ``roles`` fixes which robot plays A, B and C (the episode runner does, from the scenario);
     without it A is the robot nearest to the ball and the rest are assigned by cost.
     ``opponent_profile`` is what the dominant region assumes of the opponents (default: ours).
+    ``learner`` and ``learner_rng``: the adaptive selector's ``PlayLearner`` and the generator of
+    its choices (needed with ``params.selector = "adaptive"``; the caller updates the learner
+    with the outcome it observes, ``selector.choice`` says what was chosen).
     """
 
     def __init__(self, field, profile: RobotProfile, ball: TwoPhaseBall, team: str = "blue", *,
                  params: PlayParams = PlayParams(), roles: dict | None = None,
                  redirect: RedirectModel = RedirectModel(), dt: float = 0.01,
-                 opponent_profile: RobotProfile | None = None, actuation: Actuation | None = None) -> None:
+                 opponent_profile: RobotProfile | None = None, actuation: Actuation | None = None,
+                 learner: PlayLearner | None = None, learner_rng=None) -> None:
         self.field = field
         self.team = team
         self.ctx = PlayContext(SkillContext(profile, ball, team, dt, redirect), params, opponent_profile)
-        self.selector = Selector(self.ctx, roles)
+        self.selector = Selector(self.ctx, roles, learner, learner_rng)
         self.fixed_roles = dict(roles) if roles else None
         self.play: Play | None = None
         self.assignment: dict[str, int] = {}

@@ -8,6 +8,17 @@ towards the goal, go to where its path crosses the goalie's line instead.
 in time (``motion.interception.earliest_interception``, the bang-bang arrival model), or rather to
 the point beside it from where its body blocks the ball, facing the ball; otherwise mark: hold ``home``, or, with ``mark`` set, stand
 ``mark_distance`` from that robot of the other team, on its line to the ball.
+
+Two defenders that, like ``Intercept``, go for every moving ball, and differ in where they wait:
+
+``ManMark``: marks a receiver of the other team (``receivers``: every robot of theirs but the
+one nearest the ball, the most dangerous first: nearest the goal we defend; the ``rank``-th of
+them), ``mark_distance`` from it towards the middle of its directions to the ball and to our
+goal, so that it covers both the pass to that robot and its shot.
+
+``PassBlock``: stands in the passing lane from the ball to the ``rank``-th receiver, a share
+``lane_share`` of the way from the ball (at least ``ball_gap`` from the ball and from the
+receiver), facing the ball.
 """
 
 from __future__ import annotations
@@ -70,6 +81,7 @@ class Intercept(Tactic):
     """Intercept a moving ball; otherwise mark (hold ``home`` or shadow a robot)."""
 
     name = "intercept"
+    idle_name = "mark"  #: the tactic's name while no ball moves
 
     def __init__(self, ctx: SkillContext, home, mark: int | None = None, mark_distance: float = 0.5,
                  horizon: float = 3.0) -> None:
@@ -80,6 +92,7 @@ class Intercept(Tactic):
         self.horizon = horizon
         self.move = MoveToPose(ctx, MoveToPoseParams(pos_tolerance=0.02, angle_tolerance=0.1, speed_tolerance=0.1))
         self.mode = "mark"  #: what it did last tick: "intercept" or "mark"
+        self.spot: np.ndarray | None = None  #: [m] where it went last tick (its own frame)
 
     def tick(self, world: WorldState, robot: RobotState) -> TacticOutput:
         ball = world.ball
@@ -108,9 +121,10 @@ class Intercept(Tactic):
             theta = _facing(target, ball.pos)
         else:
             self.mode = "mark"
-            self.name = "mark"
+            self.name = self.idle_name
             target = self._mark_spot(world)
             theta = _facing(target, ball.pos)
+        self.spot = np.asarray(target, dtype=float)
         out = self.move.tick(world, robot.robot_id, target, theta)
         return TacticOutput(out.command, TacticStatus.RUNNING, tuple(out.debug), self.mode)
 
@@ -123,3 +137,75 @@ class Intercept(Tactic):
                 if n > 1e-6:
                     return other.pos + d / n * min(self.mark_distance, 0.5 * n)
         return self.home
+
+
+def receivers(world: WorldState) -> list[RobotState]:
+    """The other team's robots that could receive a pass: all but the one nearest the ball, the
+    most dangerous (nearest the goal we defend) first."""
+    ball = np.asarray(world.ball.pos, dtype=float)
+    others = sorted(world.theirs, key=lambda r: (float(np.hypot(*(r.pos - ball))), r.robot_id))[1:]
+    goal = world.field.our_goal
+    return sorted(others, key=lambda r: (float(np.hypot(*(r.pos - goal))), r.robot_id))
+
+
+class ManMark(Intercept):
+    """Mark the ``rank``-th receiver (``receivers``); intercept every moving ball."""
+
+    name = "man-mark"
+    idle_name = "man-mark"
+
+    def __init__(self, ctx: SkillContext, home, rank: int = 0, mark_distance: float = 0.35,
+                 horizon: float = 3.0) -> None:
+        super().__init__(ctx, home, mark_distance=mark_distance, horizon=horizon)
+        self.rank = int(rank)
+        self.marked: int | None = None  #: the robot of theirs it marked last tick
+
+    def _mark_spot(self, world: WorldState) -> np.ndarray:
+        rs = receivers(world)
+        if not rs:
+            self.marked = None
+            return self.home
+        r = rs[self.rank % len(rs)]
+        self.marked = r.robot_id
+        to_ball = _unit(np.asarray(world.ball.pos, dtype=float) - r.pos)
+        to_goal = _unit(world.field.our_goal - r.pos)
+        d = _unit(to_ball + to_goal)
+        if not np.any(d):
+            d = to_goal
+        return r.pos + self.mark_distance * d
+
+
+class PassBlock(Intercept):
+    """Stand in the passing lane from the ball to the ``rank``-th receiver; intercept every moving ball."""
+
+    name = "pass-block"
+    idle_name = "pass-block"
+
+    def __init__(self, ctx: SkillContext, home, rank: int = 0, lane_share: float = 0.4, ball_gap: float = 0.35,
+                 horizon: float = 3.0) -> None:
+        super().__init__(ctx, home, horizon=horizon)
+        self.rank = int(rank)
+        self.lane_share = float(lane_share)
+        self.ball_gap = float(ball_gap)  #: [m]
+        self.blocked: int | None = None  #: the receiver whose lane it blocked last tick
+
+    def _mark_spot(self, world: WorldState) -> np.ndarray:
+        rs = receivers(world)
+        if not rs:
+            self.blocked = None
+            return self.home
+        r = rs[self.rank % len(rs)]
+        self.blocked = r.robot_id
+        ball = np.asarray(world.ball.pos, dtype=float)
+        lane = r.pos - ball
+        n = math.hypot(lane[0], lane[1])
+        if n < 1e-6:
+            return self.home
+        along = min(max(self.lane_share * n, self.ball_gap), max(n - self.ball_gap, 0.5 * n))
+        return ball + lane / n * along
+
+
+def _unit(v) -> np.ndarray:
+    v = np.asarray(v, dtype=float)
+    n = math.hypot(v[0], v[1])
+    return v / n if n > 1e-9 else np.zeros(2)
