@@ -219,3 +219,75 @@ def engines_cmd(trials, workers, backend, scheduler, seed, fresh, record, progre
         be.close()
     click.echo(f"wrote {Path(out) / 'study' / 'engines.json'} and engines.md")
     _fail_on_errors(doc)
+
+
+def _defence(value):
+    from .situations import DEFENCES
+
+    if value is not None and value not in DEFENCES:
+        raise click.BadParameter(f"unknown defence {value!r}; expected one of {list(DEFENCES)}", param_hint="--defence")
+    return value
+
+
+def _switch(value: str):
+    from .situations import DEFENCES
+
+    names = tuple(v.strip() for v in value.split(",") if v.strip())
+    bad = [n for n in names if n not in DEFENCES]
+    if len(names) < 2 or bad:
+        raise click.BadParameter(f"need two or more defences, comma-separated, of {list(DEFENCES)}; got {value!r}",
+                                 param_hint="--switch")
+    return names
+
+
+_SWITCH_DEFAULT = "active keeper,keeper + 2 interceptors"
+
+
+@study.command(name="selection")
+@click.option("--situations", type=click.IntRange(min=2), default=40, show_default=True,
+              help="Random open-play situations per defence (every play runs each of them).")
+@click.option("--seed", type=click.IntRange(min=0), default=16, show_default=True, help="Seed of the situations.")
+@click.option("--workers", type=click.IntRange(min=1), default=1, show_default=True, help="Parallel workers.")
+@click.option("--replays", type=click.IntRange(min=1), default=20, show_default=True,
+              help="Replays of the adaptive selector on the measured outcomes, per rule and defence.")
+@click.option("--switch", default=_SWITCH_DEFAULT, show_default=True, help="The switching opponent's defences.")
+@click.option("--fresh", is_flag=True, help="Discard earlier trials of the study (no resume).")
+@click.option("--progress/--no-progress", default=True, show_default=True)
+@click.option("--out", type=click.Path(file_okay=False), default="results", show_default=True,
+              help="Output directory (files go to OUT/study/).")
+@_guard
+def selection_cmd(situations, seed, workers, replays, switch, fresh, progress, out):
+    """play = auto vs each forced play on random situations, per defence, and the adaptive selector replayed."""
+    from .selection_study import selection_study
+
+    doc = selection_study(out, seed=seed, situations=situations, workers=workers, fresh=fresh, progress=progress,
+                          n_replays=replays, switch=_switch(switch))
+    click.echo(f"wrote {Path(out) / 'study' / 'selection.json'}, selection.md and selection-replay.png "
+               f"({len(doc['experiments'])} defences x {situations} situations)")
+
+
+@study.command(name="adaptive")
+@click.option("--defence", default=None, help="A fixed defence [default: the switching opponent].")
+@click.option("--switch", default=_SWITCH_DEFAULT, show_default=True,
+              help="Without --defence: the defences the opponent switches between.")
+@click.option("--period", type=click.IntRange(min=1), default=50, show_default=True,
+              help="Episodes between the switching opponent's changes.")
+@click.option("--episodes", type=click.IntRange(min=1), default=300, show_default=True)
+@click.option("--rule", type=click.Choice(["thompson", "stp"]), default="thompson", show_default=True)
+@click.option("--seed", type=click.IntRange(min=0), default=16, show_default=True, help="Seed of the situations.")
+@click.option("--adapt", "adapt_file", type=click.Path(dir_okay=False), default=None,
+              help="The learner's file: loaded at the start if it exists, saved (atomically) after every episode.")
+@click.option("--out", type=click.Path(file_okay=False), default="results", show_default=True,
+              help="Output directory (files go to OUT/study/).")
+@_guard
+def adaptive_cmd(defence, switch, period, episodes, rule, seed, adapt_file, out):
+    """The adaptive selector learning on the simulator, episode after episode; learning curves."""
+    from .selection_study import adaptive_study
+
+    doc = adaptive_study(out, defence=_defence(defence), switch=_switch(switch), period=period, episodes=episodes,
+                         seed=seed, rule=rule, adapt_file=adapt_file,
+                         progress=lambda i: click.echo(f"episode {i + 1}/{episodes}", err=True) if (i + 1) % 25 == 0
+                         else None)
+    c = doc["check"]
+    click.echo(f"goal rate from episode {doc['late_start']}: {doc['late_rate']}; {c['same']} of {c['compared']} "
+               f"episodes that the study also ran gave the study's outcome; curves in {Path(out) / 'study' / 'adaptive.png'}")

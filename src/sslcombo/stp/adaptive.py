@@ -5,9 +5,11 @@ line, how many opponents stand outside their defence area), a value for each of 
 (``ARMS``) and picks one per attack:
 
 * ``rule = "thompson"``: Thompson sampling over Beta posteriors of each play's goal rate,
-  discounted (every update in a class first shrinks that class's counts by ``discount``), so
-  that it forgets an opponent that changed its defence (discounted Thompson sampling, Raj and
-  Kalyani 2017). Prior Beta(1, 1).
+  discounted: each update first shrinks the counts of the play that ran by ``discount``, so that
+  a play remembers about ``1 / (1 - discount)`` of its own outcomes and a play that stopped
+  scoring (the opponent changed its defence) loses its lead (a per-arm variant of discounted
+  Thompson sampling, Raj and Kalyani 2017; discounting every arm at every update, as they do,
+  forgets the plays that are not run and keeps re-trying them). Prior Beta(1, 1).
 * ``rule = "stp"``: the play weights of CMDragons' STP (Bowling, Browning and Veloso, ICAPS
   2004): a play is chosen with probability proportional to its weight; after it ran, its weight
   is multiplied by ``win`` if it scored and by ``loss`` if not, then the class's weights are
@@ -45,8 +47,8 @@ class LearnerConfig:
     """The learning rule and its constants (design choices, docs/plays.md)."""
 
     rule: str = "thompson"
-    #: Thompson: counts kept per update (0.97: a memory of about 33 attacks in a class, shorter
-    #: than the 50-attack spells of the switching opponent the issue names)
+    #: Thompson: share of a play's counts kept when it runs again (0.97: a memory of about 33 of
+    #: its outcomes, shorter than the 50-attack spells of the switching opponent of the issue)
     discount: float = 0.97
     win: float = 1.5  #: stp: weight factor after a goal
     loss: float = 0.85  #: stp: weight factor after no goal
@@ -148,9 +150,8 @@ class PlayLearner:
         cfg = self.config
         if cfg.rule == "thompson":
             g = cfg.discount
-            c["a"] = [1.0 + g * (x - 1.0) for x in c["a"]]
-            c["b"] = [1.0 + g * (x - 1.0) for x in c["b"]]
-            c["a" if goal else "b"][i] += 1.0
+            c["a"][i] = 1.0 + g * (c["a"][i] - 1.0) + float(goal)
+            c["b"][i] = 1.0 + g * (c["b"][i] - 1.0) + float(not goal)
         else:
             w = np.asarray(c["w"])
             w[i] *= cfg.win if goal else cfg.loss
