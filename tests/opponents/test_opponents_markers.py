@@ -45,7 +45,7 @@ def test_the_man_marker_stands_close_to_its_receiver_on_the_side_of_the_ball_and
         m = ManMark(CTX, home=(0.0, 0.0), rank=rank)
         m.tick(w, w.ours[0])
         r = np.array(ATTACKERS[rid])
-        assert m.marked == rid and m.mode == "mark"
+        assert m.covered == rid and m.mode == "mark"
         assert abs(math.hypot(*(m.spot - r)) - m.mark_distance) < 1e-9
         assert (m.spot - r) @ (np.array(BALL_AT) - r) > 0  # between it and the ball ...
         assert (m.spot - r) @ (FIELD.our_goal - r) > 0  # ... and between it and our goal
@@ -66,7 +66,7 @@ def test_the_pass_blocker_stands_in_the_passing_lane():
         lane = r - ball
         rel = b.spot - ball
         t = rel @ lane / (lane @ lane)
-        assert b.blocked == rid
+        assert b.covered == rid
         assert abs(lane[0] * rel[1] - lane[1] * rel[0]) / np.hypot(*lane) < 1e-9  # on the line
         assert 0.0 < t < 1.0 and math.hypot(*rel) >= b.ball_gap - 1e-9  # between ball and receiver, off the ball
         assert abs(t - b.lane_share) < 1e-9
@@ -102,7 +102,7 @@ def test_on_the_simulator_the_marker_and_the_blocker_reach_their_spots():
         wm.command_sent(out.commands, obs.time)
         cmds = list(out.commands)
     marker, blocker = team.tactics[0], team.tactics[1]
-    assert marker.marked == 1 and blocker.blocked == 1  # blue 1 is the receiver nearest yellow's goal (+x)
+    assert marker.covered == 1 and blocker.covered == 1  # blue 1 is the receiver nearest yellow's goal (+x)
     for i, tactic in ((0, marker), (1, blocker)):
         at = obs.truth.robots[("yellow", i)].pos
         assert math.hypot(*(at - (-tactic.spot))) < 0.1, (i, at, -tactic.spot)  # its spot, in the world frame

@@ -148,7 +148,25 @@ def receivers(world: WorldState) -> list[RobotState]:
     return sorted(others, key=lambda r: (float(np.hypot(*(r.pos - goal))), r.robot_id))
 
 
-class ManMark(Intercept):
+class _Covering(Intercept):
+    """An interceptor that, while no ball moves, covers the ``rank``-th receiver (``receivers``)."""
+
+    def __init__(self, ctx: SkillContext, home, rank: int = 0, mark_distance: float = 0.5,
+                 horizon: float = 3.0) -> None:
+        super().__init__(ctx, home, mark_distance=mark_distance, horizon=horizon)
+        self.rank = int(rank)
+        self.covered: int | None = None  #: the robot of theirs it covered last tick
+
+    def _mark_spot(self, world: WorldState) -> np.ndarray:
+        rs = receivers(world)
+        self.covered = rs[self.rank % len(rs)].robot_id if rs else None
+        return self.home if not rs else self._cover(world, rs[self.rank % len(rs)])
+
+    def _cover(self, world: WorldState, r: RobotState) -> np.ndarray:
+        raise NotImplementedError
+
+
+class ManMark(_Covering):
     """Mark the ``rank``-th receiver (``receivers``); intercept every moving ball."""
 
     name = "man-mark"
@@ -156,26 +174,16 @@ class ManMark(Intercept):
 
     def __init__(self, ctx: SkillContext, home, rank: int = 0, mark_distance: float = 0.35,
                  horizon: float = 3.0) -> None:
-        super().__init__(ctx, home, mark_distance=mark_distance, horizon=horizon)
-        self.rank = int(rank)
-        self.marked: int | None = None  #: the robot of theirs it marked last tick
+        super().__init__(ctx, home, rank, mark_distance, horizon)
 
-    def _mark_spot(self, world: WorldState) -> np.ndarray:
-        rs = receivers(world)
-        if not rs:
-            self.marked = None
-            return self.home
-        r = rs[self.rank % len(rs)]
-        self.marked = r.robot_id
+    def _cover(self, world: WorldState, r: RobotState) -> np.ndarray:
         to_ball = _unit(np.asarray(world.ball.pos, dtype=float) - r.pos)
         to_goal = _unit(world.field.our_goal - r.pos)
         d = _unit(to_ball + to_goal)
-        if not np.any(d):
-            d = to_goal
-        return r.pos + self.mark_distance * d
+        return r.pos + self.mark_distance * (d if np.any(d) else to_goal)
 
 
-class PassBlock(Intercept):
+class PassBlock(_Covering):
     """Stand in the passing lane from the ball to the ``rank``-th receiver; intercept every moving ball."""
 
     name = "pass-block"
@@ -183,19 +191,11 @@ class PassBlock(Intercept):
 
     def __init__(self, ctx: SkillContext, home, rank: int = 0, lane_share: float = 0.4, ball_gap: float = 0.35,
                  horizon: float = 3.0) -> None:
-        super().__init__(ctx, home, horizon=horizon)
-        self.rank = int(rank)
+        super().__init__(ctx, home, rank, horizon=horizon)
         self.lane_share = float(lane_share)
         self.ball_gap = float(ball_gap)  #: [m]
-        self.blocked: int | None = None  #: the receiver whose lane it blocked last tick
 
-    def _mark_spot(self, world: WorldState) -> np.ndarray:
-        rs = receivers(world)
-        if not rs:
-            self.blocked = None
-            return self.home
-        r = rs[self.rank % len(rs)]
-        self.blocked = r.robot_id
+    def _cover(self, world: WorldState, r: RobotState) -> np.ndarray:
         ball = np.asarray(world.ball.pos, dtype=float)
         lane = r.pos - ball
         n = math.hypot(lane[0], lane[1])
