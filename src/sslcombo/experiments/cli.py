@@ -240,7 +240,7 @@ def _switch(value: str):
     return names
 
 
-_SWITCH_DEFAULT = "active keeper,keeper + 2 interceptors"
+_SWITCH_DEFAULT = "stationary keeper,active keeper"
 
 
 @study.command(name="selection")

@@ -25,7 +25,7 @@ from .situations import DEFENCES
 
 STUDY_DIR = "study"
 LATE = 200  #: the adaptive selector's goal rate is taken over the episodes from this one on
-SWITCH = ("active keeper", "keeper + 2 interceptors")  #: the default switching opponent
+SWITCH = ("stationary keeper", "active keeper")  #: the default switching opponent (the same class: only outcomes tell them apart)
 PERIOD = 50  #: [episodes] the switching opponent changes its defence this often
 
 
