@@ -35,8 +35,9 @@ def test_an_adaptive_episode_is_the_forced_episode_of_its_pick():
                                                       "noline-0": {"w": [100.0, 0.01, 0.01]}})
     s = situation(16, 1, "stationary keeper", "auto", extra_team={"selector": "adaptive"})
     seed = trial_seed(16, 1)
-    r = run_episode(s, seed, learner=learner)
+    r = run_episode(s, seed, learner=learner, record=True)
     a = r.metrics["adaptive"]
+    assert r.recording["meta"]["adaptive"] == a  # what the viewer shows
     assert a["play"] == "shoot" and learner.episodes == 1 and learner.classes[a["class"]]["n"] == 1
     f = run_episode(situation(16, 1, "stationary keeper", "shoot"), seed)
     assert (r.trial_class, r.duration, r.play) == (f.trial_class, f.duration, f.play)

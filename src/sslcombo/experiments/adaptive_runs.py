@@ -58,12 +58,19 @@ def new_learner(config: LearnerConfig, path=None) -> PlayLearner:
     return PlayLearner(config)
 
 
-def learning_run(schedule: list[str], seed: int, learner: PlayLearner, *, adapt_file=None, progress=None) -> list[dict]:
-    """Run the episodes of ``schedule`` with ``learner``; one record per episode."""
+def learning_run(schedule: list[str], seed: int, learner: PlayLearner, *, adapt_file=None, progress=None,
+                 record: int = 0, record_dir=None) -> list[dict]:
+    """Run the episodes of ``schedule`` with ``learner``; one record per episode. The last
+    ``record`` episodes are recorded into ``record_dir`` (for the viewer: the pick is in the meta)."""
     out = []
     for i, defence in enumerate(schedule):
         s = situation(seed, i, defence, "auto", extra_team={"selector": "adaptive"})
-        r = run_episode(s, trial_seed(seed, i), learner=learner)
+        keep = record > 0 and i >= len(schedule) - record
+        r = run_episode(s, trial_seed(seed, i), learner=learner, record=keep)
+        if keep:
+            from .. import recording
+
+            recording.save(r.recording, Path(record_dir) / f"episode-{i:04d}.json.gz")
         a = r.metrics.get("adaptive")
         if a is None:
             raise ConfigError(f"episode {i} ({defence}) never reached a decision of the adaptive selector")

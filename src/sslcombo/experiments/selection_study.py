@@ -134,7 +134,7 @@ def plot_replays(doc: dict, path: Path) -> Path:
         ax.axhline(e["plays"]["auto"]["goals"]["rate"], color="tab:green", ls=":", lw=1.5, label="auto")
         ax.axhline(e["oracle"]["rate"], color="grey", ls="-.", lw=1, label="oracle")
         ax.set_title(e["defence"], fontsize=9)
-        ax.set_ylim(0, 1)
+        ax.set_ylim(-0.02, 1.02)
     ax = axes.flat[len(es)]
     sw = doc["switching_replay"]
     for rule in RULES:
@@ -169,15 +169,16 @@ def run_tag(defence: str | None, switch, rule: str) -> str:
 
 def adaptive_study(out, *, defence: str | None = None, switch=SWITCH, period: int = PERIOD, episodes: int = 300,
                    seed: int = 16, rule: str = "thompson", adapt_file=None, command: str | None = None,
-                   progress=None) -> dict:
+                   progress=None, record: int = 3) -> dict:
     """One learning run (a fixed ``defence``, or the ``switch`` schedule); writes its JSON and redraws the PNG."""
     out = Path(out)
     sched = fixed(defence, episodes) if defence else switching(switch, episodes, period)
     config = LearnerConfig(rule=rule)
     learner = new_learner(config, adapt_file)
     start = learner.to_dict()
-    recs = learning_run(sched, seed, learner, adapt_file=adapt_file, progress=progress)
     tag = run_tag(defence, switch, rule)
+    recs = learning_run(sched, seed, learner, adapt_file=adapt_file, progress=progress, record=record,
+                        record_dir=out / STUDY_DIR / f"adaptive-{tag}")
     doc = document([], workers=1, backend="local", command=command, study="adaptive", seed=seed, rule=rule,
                    schedule={"defence": defence, "switch": None if defence else list(switch), "period": period},
                    episodes=episodes, late_start=LATE, late_rate=late_rate(recs, LATE), windows=windows(recs),
@@ -246,7 +247,7 @@ def plot_learning(folder: Path, path: Path) -> Path | None:
         else:
             title = f"fixed: {sched['defence']}"
         ax.set_title(title, fontsize=9)
-        ax.set_ylim(0, 1)
+        ax.set_ylim(-0.02, 1.02)
         ax.axvline(run["late_start"], color="tab:red", lw=0.8)
         ax.text(run["late_start"] + 3, 0.93, f"from {run['late_start']}: {_pct(run['late_rate'])} %", fontsize=8,
                 color="tab:red")

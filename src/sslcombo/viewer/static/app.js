@@ -416,7 +416,9 @@
         state.source = m; state.field = m.field; state.robot = m.robot; state.ball = m.ball;
         state.frame = null; state.pending = null; state.dominant = null; state.dominantCanvas = null;
         state.error = null; banner("");
-        $("source-name").textContent = `${m.kind}: ${m.name}` + (m.meta && m.meta.outcome ? ` (${m.meta.outcome})` : "");
+        $("source-name").textContent = `${m.kind}: ${m.name}` + (m.meta && m.meta.outcome ? ` (${m.meta.outcome})` : "") +
+          (m.meta && m.meta.adaptive ? ` — adaptive selector: ${m.meta.adaptive.play} in class ${m.meta.adaptive.class}` +
+            ` (believed ${Object.entries(m.meta.adaptive.values).map(([k, v]) => `${k} ${Math.round(100 * v)} %`).join(", ")})` : "");
         state.needsDraw = true;
         break;
       case "timeline": showTimeline(m); break;
