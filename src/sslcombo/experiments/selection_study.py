@@ -130,10 +130,10 @@ def plot_replays(doc: dict, path: Path) -> Path:
             c = e["adaptive_replay"][rule]["curve_mean"]
             ax.plot([WINDOW * (i + 1) for i in range(len(c))], c, color=colours[rule], label=f"adaptive {rule}")
         best = e["plays"][e["best_forced"]]["goals"]["rate"]
-        ax.axhline(best, color="k", ls="--", lw=1, label=f"best forced ({e['best_forced']})")
+        ax.axhline(best, color="k", ls="--", lw=1, label="best forced play")
         ax.axhline(e["plays"]["auto"]["goals"]["rate"], color="tab:green", ls=":", lw=1.5, label="auto")
         ax.axhline(e["oracle"]["rate"], color="grey", ls="-.", lw=1, label="oracle")
-        ax.set_title(e["defence"], fontsize=9)
+        ax.set_title(f"{e['defence']} (best forced: {e['best_forced']})", fontsize=9)
         ax.set_ylim(-0.02, 1.02)
     ax = axes.flat[len(es)]
     sw = doc["switching_replay"]
@@ -149,10 +149,11 @@ def plot_replays(doc: dict, path: Path) -> Path:
         ax.set_xlabel("episode")
     for ax in axes[:, 0]:
         ax.set_ylabel(f"goal rate per {WINDOW}")
-    axes.flat[0].legend(fontsize=7, loc="upper right")
+    handles, labels = axes.flat[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=len(labels), fontsize=8, frameon=False)
     fig.suptitle(f"Adaptive selector replayed on the measured outcomes ({doc['situations']} situations per defence, "
                  f"mean of {es[0]['adaptive_replay']['thompson']['replays']} replays)", fontsize=10)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.04, 1, 1))
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.tmp.png")
     fig.savefig(tmp, dpi=110)
