@@ -250,15 +250,15 @@ def plot_learning(folder: Path, path: Path) -> Path | None:
         ax.set_title(title, fontsize=9)
         ax.set_ylim(-0.02, 1.02)
         ax.axvline(run["late_start"], color="tab:red", lw=0.8)
-        ax.text(run["late_start"] + 3, 0.93, f"from {run['late_start']}: {_pct(run['late_rate'])} %", fontsize=8,
-                color="tab:red")
+        ax.text(run["late_start"] + 3, 0.55, f"from episode {run['late_start']}:\n{_pct(run['late_rate'])} % goals",
+                fontsize=8, color="tab:red")
         bottom = np.zeros(len(ws))
         for arm, c in zip(ARMS, ("tab:purple", "tab:olive", "tab:cyan")):
             share = np.array([w["plays"][arm] for w in ws])
             ax2.bar(x, share, width=-WINDOW * 0.9, align="edge", bottom=bottom, color=c, label=arm)
             bottom += share
         ax2.set_xlabel("episode")
-        ax.legend(fontsize=7, loc="lower right")
+        ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(0.0, 0.72), frameon=False)
     axes[0, 0].set_ylabel("goal rate")
     axes[1, 0].set_ylabel("share of the plays picked")
     axes[1, 0].legend(fontsize=7, loc="lower right")
