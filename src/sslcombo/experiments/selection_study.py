@@ -19,6 +19,7 @@ import numpy as np
 
 from ..stp.adaptive import ARMS, RULES, LearnerConfig, PlayLearner
 from .adaptive_runs import WINDOW, fixed, late_rate, learning_run, new_learner, replay, switching, windows
+from .journal import code_hash
 from .results import document, write_atomic, write_json
 from .selection import PLAYS, cell_dir, goal, outcome_table, run_cells, summarise
 from .situations import DEFENCES
@@ -74,6 +75,7 @@ def selection_study(out, *, seed: int = 16, situations: int = 40, workers: int =
     switch_doc = {"defences": list(switch), "period": PERIOD,
                   **{rule: replays(tables, seed, rule, sched, n_replays) for rule in RULES}}
     doc = document(entries, workers=workers, backend="local", command=command, study="selection", seed=seed,
+                   code=code_hash(),
                    situations=situations, episodes=episodes, switching_replay=switch_doc)
     d = out / STUDY_DIR
     write_json(doc, d / "selection.json")
@@ -181,6 +183,7 @@ def adaptive_study(out, *, defence: str | None = None, switch=SWITCH, period: in
     recs = learning_run(sched, seed, learner, adapt_file=adapt_file, progress=progress, record=record,
                         record_dir=out / STUDY_DIR / f"adaptive-{tag}")
     doc = document([], workers=1, backend="local", command=command, study="adaptive", seed=seed, rule=rule,
+                   code=code_hash(),
                    schedule={"defence": defence, "switch": None if defence else list(switch), "period": period},
                    episodes=episodes, late_start=LATE, late_rate=late_rate(recs, LATE), windows=windows(recs),
                    check=check_against_study(out, seed, recs), adapt_file=None if adapt_file is None else str(adapt_file),
