@@ -250,7 +250,7 @@ def plot_learning(folder: Path, path: Path) -> Path | None:
             title = f"switching every {sched['period']}: " + " / ".join(sched["switch"])
         else:
             title = f"fixed: {sched['defence']}"
-        ax.set_title(title, fontsize=9)
+        ax.set_title(f"{title} [{run['rule']}]", fontsize=9)
         ax.set_ylim(-0.02, 1.02)
         ax.axvline(run["late_start"], color="tab:red", lw=0.8)
         ax.text(run["late_start"] + 3, 0.55, f"from episode {run['late_start']}:\n{_pct(run['late_rate'])} % goals",

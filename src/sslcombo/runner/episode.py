@@ -163,7 +163,7 @@ def build(s: Scenario, seed: int, plant_seed: int | None = None, learner=None) -
     params = play_params(s)
     if params.selector == "adaptive" and learner is None:
         raise ConfigError(f"scenario {s.name!r} asks for selector 'adaptive': give the episode a PlayLearner "
-                          f"(sslcombo study selection --adapt FILE)")
+                          f"(sslcombo study adaptive [--adapt FILE])")
     team = TeamAI(fld, ours, ball, team="blue", params=params, roles=roles, redirect=redirect, dt=CONTROL_DT,
                   actuation=actuation, learner=learner if params.selector == "adaptive" else None,
                   learner_rng=learner_rng)
