@@ -3,7 +3,7 @@
 Every (defence, play) cell runs the same ``situations`` random open-play situations
 (``experiments.situations``), trial i on situation i with the episode seed ``trial_seed(seed,
 i)``, so that the cells are paired situation by situation. Each cell is journaled on its own
-(``<out>/runs/selection/<defence>~<play>/trials.jsonl``) and resumes.
+(``<out>/runs/selection/<defence>_<play>/trials.jsonl``, spaces as ``_``) and resumes.
 
 Per defence the summary (``summarise``) gives each play's goal rate, its shots (the shooter's
 kick went away) and its goals per shot (the empirical xG of an attempt), all with Wilson 95 %
@@ -21,6 +21,7 @@ from collections import Counter
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..errors import StateError
 from ..stp.adaptive import ARMS
 from .backends import make_backend
 from .journal import Journal
@@ -47,7 +48,7 @@ def run_cell_trial(task: CellTask) -> tuple[str, str, dict]:
 
 
 def cell_dir(out: Path, defence: str, play: str) -> Path:
-    return Path(out) / RUNS / re.sub(r"[^A-Za-z0-9_.+-]+", "_", f"{defence}~{play}")
+    return Path(out) / RUNS / re.sub(r"[^A-Za-z0-9_.+-]+", "_", f"{defence} {play}")
 
 
 def run_cells(out, seed: int, situations: int, defences=tuple(DEFENCES), plays=PLAYS, *, workers: int = 1,
@@ -86,8 +87,6 @@ def run_cells(out, seed: int, situations: int, defences=tuple(DEFENCES), plays=P
                 bar.stop()
             be.close()
         if errors:
-            from ..errors import StateError
-
             raise StateError(f"{len(errors)} selection trial(s) raised (first: {errors[0].get('error')}); "
                              f"they are retried when the same command runs again")
         return {k: [j.done[i] for i in range(situations)] for k, j in journals.items()}
