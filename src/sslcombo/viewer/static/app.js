@@ -490,8 +490,11 @@
         state.series = null; plots.setSeries(null); state.roles = m.roles || {}; state.selected = null;
         state.error = null; banner("");
         {
-          const outcome = m.meta && (m.meta.class || m.meta.outcome);
-          $("source-name").textContent = `${m.kind}: ${m.name}` + (outcome ? ` (${outcome})` : "");
+          const meta = m.meta || {};
+          const outcome = meta.class || meta.outcome;
+          $("source-name").textContent = `${m.kind}: ${m.name}` + (outcome ? ` (${outcome})` : "") +
+            (meta.adaptive ? ` — adaptive selector: ${meta.adaptive.play} in class ${meta.adaptive.class}` +
+              ` (believed ${Object.entries(meta.adaptive.values).map(([k, v]) => `${k} ${Math.round(100 * v)} %`).join(", ")})` : "");
         }
         state.needsDraw = true;
         break;
