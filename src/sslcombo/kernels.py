@@ -27,7 +27,7 @@ from .cache import default_cache_dir
 
 #: the modules that define numba kernels (``tests/test_kernels_warmup.py`` checks the list is complete)
 KERNEL_MODULES = ("sslcombo.motion._kernels", "sslcombo.analysis._kernels", "sslcombo.sim.limits",
-                  "sslcombo.sim.contact_scan", "sslcombo.sim.vision")
+                  "sslcombo.sim.contact_scan", "sslcombo.sim.vision", "sslcombo.stp.success_features")
 MESSAGE = "compiling kernels (first run only)"
 
 
@@ -68,7 +68,8 @@ def warm_up() -> dict:
     Runs real work so that the kernels get the signatures play gives them: one episode of each
     shipped experiment (the simulator and our AI), an episode of experiment-3 with an active
     goalie and an interceptor and the pass-selecting play (the opponents' interception, the pass
-    tests and spot scores of the dominant region), and the analysis' maps and pass tests in
+    tests and spot scores of the dominant region), one with the positioning search (the success
+    model's features), and the analysis' maps and pass tests in
     float64 and float32. Takes about a second when everything is cached.
     """
     import numpy as np
@@ -88,6 +89,7 @@ def warm_up() -> dict:
     s = load_scenario("experiment-3")
     movers = tuple(dataclasses.replace(o, kind=k) for o, k in zip(s.opponents, ("active-goalie", "interceptor")))
     run_episode(dataclasses.replace(s, opponents=movers + s.opponents[len(movers):], play="auto"), s.seed)
+    run_episode(dataclasses.replace(s, positioning="search", play="auto"), s.seed)  # the success model's search
     field, prof, ball = load_field("div-b"), load_robot_profile("modern"), load_ball()
     rng = np.random.default_rng(0)
     team = [RobotMotion.from_profile(rng.uniform(-2, 2, 2), rng.normal(0, 1, 2), prof) for _ in range(3)]
