@@ -23,7 +23,8 @@ GREEN = "#2e7d32"
 BLUE = "#1565c0"
 YELLOW = "#f9a825"
 BALL = "#ef6c00"
-CLASS_COLOURS = {"success": "#ffffff", "missed_redirect": "#ff1744", "intercepted": "#e040fb",
+CLASS_COLOURS = {"success": "#ffffff", "missed_redirect": "#ff1744", "body_bounce": "#ff80ab",
+                 "intercepted": "#e040fb",
                  "saved": "#40c4ff", "wide": "#ffab40", "timeout": "#9e9e9e", "unclassified": "#000000",
                  "error": "#000000"}
 

@@ -4,8 +4,12 @@ The JSON document (``format: sslcombo-results``) has top-level metadata (sslcomb
 command, date, workers, backend) and a list ``experiments``; each entry has ``name``,
 ``paper: {success, trials, rate, ci95}`` (null when the scenario has no paper figures),
 ``measured: {success, trials, rate, ci95: [low, high]}``, ``failures`` (counts by class),
-``failure_rates``, ``scenario`` (the file used), ``seed``, the full scenario ``config`` and
-medians of per-trial metrics. Files are written atomically.
+``failure_rates``, ``scenario`` (the file used), ``seed``, the full scenario ``config``,
+medians of per-trial metrics and ``pass_criteria``: per pass of the play (``A-B``, ``B-C``,
+``A-C``), the rates of the league's criteria over the trials in which the pass was kicked
+(``runner.outcome``: the ball within one robot radius of the receiver's kicker, the receiver
+within 0.5 m of the planned target, the arrival within 0.35 s of the planned time). Files are
+written atomically.
 """
 
 from __future__ import annotations
@@ -21,7 +25,7 @@ from pathlib import Path
 from .. import __version__
 from ..runner.outcome import FAILURE_CLASSES
 from .montecarlo import TrialSet
-from .stats import wilson
+from .stats import rate, wilson
 
 FORMAT = "sslcombo-results"
 VERSION = 1
@@ -53,6 +57,27 @@ def _medians(records) -> dict:
     return out
 
 
+PASS_CRITERIA = ("ball_at_kicker", "receiver_on_target", "on_time")  #: the league's per-pass criteria
+
+
+def pass_criteria(records) -> dict:
+    """``{pass: {"kicked": n, criterion: {count, rate, ci95}}}`` over the trials' ``metrics.passes``
+    (a criterion's rate is over the passes for which it was judged: with a plan for the two
+    that need one)."""
+    out: dict = {}
+    for r in records:
+        m = r.get("metrics") if isinstance(r, dict) else None
+        for p in (m or {}).get("passes", ()) if isinstance(m, dict) else ():
+            d = out.setdefault(p["pass"], {"kicked": 0, **{c: [0, 0] for c in PASS_CRITERIA}})
+            d["kicked"] += 1
+            for c in PASS_CRITERIA:
+                if c in p:
+                    d[c][0] += bool(p[c])
+                    d[c][1] += 1
+    return {name: {"kicked": d["kicked"], **{c: (rate(*d[c]) if d[c][1] else None) for c in PASS_CRITERIA}}
+            for name, d in sorted(out.items())}
+
+
 def entry(ts: TrialSet, *, root: Path | None = None) -> dict:
     """The result entry of one scenario's trials."""
     s = ts.summary()
@@ -79,6 +104,7 @@ def entry(ts: TrialSet, *, root: Path | None = None) -> dict:
         "trials_requested": ts.trials,
         "config": sc.to_dict(),
         "metric_medians": _medians(ts.records),
+        "pass_criteria": pass_criteria(ts.records),
         "journal": str(journal),
     }
     errs = [r for r in ts.records if r.get("cls") == "error"]
@@ -173,7 +199,7 @@ def print_table(doc: dict, console=None, title: str = "Table 1: success rate of 
 
     console = console or Console()
     t = Table(title=title, box=box.SIMPLE_HEAD, padding=(0, 1), collapse_padding=True, pad_edge=False)
-    for c in ("Experiment", "Paper", "Ours", "95% CI", "miss", "int", "saved", "wide", "t/o"):
+    for c in ("Experiment", "Paper", "Ours", "95% CI", "miss", "bnc", "int", "saved", "wide", "t/o"):
         t.add_column(c, justify="left" if c == "Experiment" else "right", no_wrap=True)
     for e in doc["experiments"]:
         p, m = e["paper"], e["measured"]

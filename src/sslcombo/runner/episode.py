@@ -39,7 +39,7 @@ from ..stp.team import TeamAI
 from ..world.ball_model import load_ball
 from ..world.model import WorldModel
 from ..world.response import RobotResponse
-from .outcome import EpisodeReferee, trial_class
+from .outcome import EpisodeReferee, PassPlan, trial_class
 from .setup import ROLE_IDS, play_params, start_poses
 
 
@@ -180,7 +180,8 @@ def run_episode(scenario: Scenario, seed: int, *, record: bool = False, plant_se
     setup = build(s, seed, plant_seed)
     sim, blue_wm, team, yellow_wm, opponents, ours = (setup.sim, setup.blue_wm, setup.team, setup.yellow_wm,
                                                       setup.opponents, setup.ours)
-    ref = EpisodeReferee(timeout=s.timeout, kicker_offset=ours.kicker_offset, team="blue")
+    ref = EpisodeReferee(timeout=s.timeout, kicker_offset=ours.kicker_offset, team="blue",
+                         ball_radius=sim.config.ball.radius, robot_radius=ours.radius)
     doc = None
     if record:
         doc = recording.new_recording(s.field, {
@@ -203,6 +204,7 @@ def run_episode(scenario: Scenario, seed: int, *, record: bool = False, plant_se
         if yellow_wm is not None:
             yellow_wm.command_sent(yellow.commands, obs.time)
         ref.set_play(blue.play, blue.roles)
+        ref.set_plan({k: PassPlan(*v) for k, v in team.pass_plan().items()})
         last_roles = blue.roles or last_roles
         done = ref.observe(obs.truth, obs.events)
         if ref.kicks and "C" in last_roles and "B" in last_roles and not b_pos_at:

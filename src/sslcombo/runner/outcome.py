@@ -12,13 +12,23 @@ failed:
 - ``missed_redirect``: the ball never got to the shooter (B did not redirect it, or its kick
   did not reach C; in a direct play, the pass did not reach C); also a goal scored straight
   from another robot's kick (B's redirect going in), which is a goal but not the play's;
+- ``body_bounce``: in the 1-2-3 shoot, the ball touched B but B's kicker never fired on it (it
+  bounced off B's body or face) and the play then failed in a way that would otherwise be a
+  missed redirect; C's kick of such a ball (or a goal from it) is not a 1-2-3: C's kick counts
+  only after B's kicker fired;
 - ``intercepted``: an opponent touched the ball before the shot;
 - ``saved``: an opponent touched the ball after the shot;
 - ``wide``: the shot left the field or stopped outside the goal;
 - ``timeout``: the time limit came first.
 
+"Held" (a ball at rest that does not end the play: the shooter has it at its kicker and will
+shoot from rest) is measured from the shooter's kicker face, not from its centre.
+
 It also measures per-episode figures (``metrics``): kick times, redirect angle at B, how close
-the ball came to B's and C's kickers, the direction error of B's redirect.
+the ball came to B's and C's kickers, the direction error of B's redirect, and per pass the
+league's criteria (``passes``, see ``PassPlan``): the ball within one robot radius of the
+receiver's kicker, the receiver's kicker within ``ON_TARGET`` of the planned target, the
+arrival within ``ON_TIME`` of the planned time. Every scoring rule is decided here and only here.
 """
 
 from __future__ import annotations
@@ -33,14 +43,22 @@ from ..errors import InputError
 
 OUTCOMES = ("goal", "intercepted", "out_of_field", "ball_stopped", "timeout")
 #: why a play failed, in the order tables show them
-FAILURE_CLASSES = ("missed_redirect", "intercepted", "saved", "wide", "timeout")
+FAILURE_CLASSES = ("missed_redirect", "body_bounce", "intercepted", "saved", "wide", "timeout")
 FAILURES = (None, *FAILURE_CLASSES)  #: a verdict's failure: None for a success
 TRIAL_CLASSES = ("success", *FAILURE_CLASSES)  #: what ``trial_class`` returns
 
 STOP_SPEED = 0.03  #: [m/s] below this the ball counts as stopped ...
 STOP_TIME = 0.25  #: [s] ... once it stayed so slow this long after a kick
-HELD_REACH = 0.07  #: [m] ball centre within kicker offset + this of our robot's centre: held
+#: [m] a ball at rest whose centre is within this of its resting place against the middle of the
+#: shooter's kicker face is held (inside the face's half width, ~4 cm for cmrd2006, plus 1 cm
+#: of gap in front of it); a ball resting against the robot's side or back is not
+HELD_REACH = 0.03
 DAMPING_KICK = 0.1  #: [m/s] a kick commanded at most this fast is a receiver damping the ball, not a kick
+BALL_RADIUS = 0.0215  #: [m] the league's ball (data/ball.toml), the referee's default
+ROBOT_RADIUS = 0.09  #: [m] the league's largest robot (180 mm), the referee's default
+ON_TARGET = 0.5  #: [m] a pass's receiver (its kicker) within this of the planned target at arrival
+ON_TIME = 0.35  #: [s] a pass's arrival within this of the planned arrival time
+PASSES = {"123": (("A", "B"), ("B", "C")), "direct-pass": (("A", "C"),)}  #: (passer, receiver) of each play
 
 
 class Stage(enum.Enum):
@@ -98,6 +116,42 @@ class Kick:
     v_out: tuple[float, float] | None = None  #: [m/s], filled one step later
 
 
+@dataclass(frozen=True, slots=True)
+class PassPlan:
+    """What the AI planned for one pass, as it stood when the passer kicked."""
+
+    target: tuple[float, float]  #: [m] where the ball meets the receiver's kicker
+    duration: float  #: [s] planned time from the passer's kick to the arrival
+
+
+@dataclass(slots=True)
+class _PassWatch:
+    """One pass while it travels: its plan and the ball's closest approach to the receiver."""
+
+    passer: str
+    receiver: str
+    t_kick: float
+    plan: PassPlan | None
+    closest: float = math.inf
+    t_closest: float | None = None
+    receiver_at: tuple[float, float] | None = None  #: the receiver's ball contact point then
+
+    def summary(self, robot_radius: float) -> dict:
+        d = {"pass": f"{self.passer}-{self.receiver}", "t_kick": self.t_kick,
+             "closest": None if not math.isfinite(self.closest) else self.closest, "t_arrival": self.t_closest}
+        d["ball_at_kicker"] = bool(math.isfinite(self.closest) and self.closest <= robot_radius)
+        if self.plan is not None:
+            t_plan = self.t_kick + self.plan.duration
+            d["t_planned"] = t_plan
+            d["target"] = list(self.plan.target)
+            off = (None if self.receiver_at is None else
+                   float(math.hypot(self.receiver_at[0] - self.plan.target[0], self.receiver_at[1] - self.plan.target[1])))
+            d["receiver_offset"] = off
+            d["receiver_on_target"] = off is not None and off <= ON_TARGET
+            d["on_time"] = self.t_closest is not None and abs(self.t_closest - t_plan) <= ON_TIME
+        return d
+
+
 @dataclass(slots=True)
 class EpisodeReferee:
     """Feed it every control step with ``observe``; ``verdict`` is set once the episode is over
@@ -111,6 +165,8 @@ class EpisodeReferee:
     timeout: float  #: [s] episode time limit
     kicker_offset: float  #: [m] our robots' centre to kicker face
     team: str = "blue"
+    ball_radius: float = BALL_RADIUS  #: [m]
+    robot_radius: float = ROBOT_RADIUS  #: [m] our robots' radius (the league's "one robot radius")
     play: str = ""
     roles: dict = field(default_factory=dict)
     stage: Stage = Stage.HELD
@@ -123,6 +179,9 @@ class EpisodeReferee:
     _pending: list = field(default_factory=list)  #: kicks waiting for their v_out
     _kicked_by: dict = field(default_factory=dict)  #: role -> time of its first kick
     _closest: dict = field(default_factory=dict)  #: role -> closest ball-to-kicker distance [m]
+    _touched_by: dict = field(default_factory=dict)  #: role -> time of its first touch without a kick
+    _plans: dict = field(default_factory=dict)  #: (passer, receiver) -> PassPlan, until the passer kicks
+    _passes: list = field(default_factory=list)  #: _PassWatch of every pass kicked
 
     # -- roles ------------------------------------------------------------------------------
     def set_play(self, play: str, roles: dict) -> None:
@@ -130,6 +189,14 @@ class EpisodeReferee:
         if self.stage is Stage.HELD:
             self.play = play
             self.roles = dict(roles)
+
+    def set_plan(self, plans: dict) -> None:
+        """The AI's plan of its passes ((passer, receiver) -> ``PassPlan``); a pass's plan is frozen
+        when its passer kicks (later calls do not change it)."""
+        kicked = {w.passer for w in self._passes}
+        for key, plan in plans.items():
+            if key[0] not in kicked:
+                self._plans[key] = plan
 
     def _role_of(self, robot_id: int) -> str | None:
         for name, rid in self.roles.items():
@@ -199,14 +266,17 @@ class EpisodeReferee:
             if _scored_by(ev, float(truth.ball_pos[0]), self.team):
                 scorer = self._role_of_last_kick()
                 self.metrics["scorer"] = scorer
-                # a goal straight from another robot's kick (B's redirect) never reached the shooter
-                self._end("goal", None if scorer in (None, self.shooter) else "missed_redirect", t)
+                # only the shooter's shot, kicked in the play's order, scores: a goal straight from
+                # another robot's kick (B's redirect), or from C's kick of a ball B's kicker never
+                # fired on, never was the play's
+                ok = scorer in (None, self.shooter) and self.stage is Stage.SHOT
+                self._end("goal", None if ok else self._pre_shot_failure(), t)
             else:
                 self.metrics["own_goal"] = True
-                self._end("out_of_field", "missed_redirect" if self._before_shot() else "wide", t)
+                self._end("out_of_field", self._failure_now(), t)
             return
         if kind == "out":
-            self._end("out_of_field", "missed_redirect" if self._before_shot() else "wide", t)
+            self._end("out_of_field", self._failure_now(), t)
             return
         if kind in ("kick", "touch") and ev.team is not None and ev.team != self.team:
             self.metrics["touched_by_opponent"] = int(ev.robot_id) if ev.robot_id is not None else -1
@@ -217,10 +287,32 @@ class EpisodeReferee:
             self.kicks.append(Kick(t, ev.team, int(ev.robot_id), (float(v_in[0]), float(v_in[1]))))
             self._pending.append(len(self.kicks) - 1)
             self._advance(self._role_of(int(ev.robot_id)), t)
+        elif kind == "touch" and ev.team == self.team and ev.robot_id is not None:
+            role = self._role_of(int(ev.robot_id))
+            if role is not None and role not in self._kicked_by and role not in self._touched_by:
+                self._touched_by[role] = t
+                face = (getattr(ev, "detail", None) or {}).get("face")
+                if face is not None:
+                    self.metrics[f"touch_{role}_face"] = bool(face)
+
+    def _pre_shot_failure(self) -> str:
+        """The failure of a play that ended before the shooter's shot counted: a body bounce when
+        the ball touched B (the redirector) and B's kicker never fired, else a missed redirect."""
+        r = self.redirector
+        if r is not None and self.stage is Stage.TO_REDIRECT and r in self._touched_by:
+            return "body_bounce"
+        return "missed_redirect"
+
+    def _failure_now(self) -> str:
+        """The failure of a play that ends now without a goal (out, stopped)."""
+        return self._pre_shot_failure() if self._before_shot() else "wide"
 
     def _advance(self, role: str | None, t: float) -> None:
         if role is not None and role not in self._kicked_by:
             self._kicked_by[role] = t
+            for passer, receiver in PASSES.get(self.play, ()):
+                if passer == role and self._stage_passes_to(role):
+                    self._passes.append(_PassWatch(passer, receiver, t, self._plans.get((passer, receiver))))
         if self.stage is Stage.HELD:
             if role == self.shooter:
                 self.stage = Stage.SHOT
@@ -228,13 +320,21 @@ class EpisodeReferee:
                 self.stage = Stage.TO_REDIRECT if self.redirector else Stage.TO_SHOOTER
         elif self.stage is Stage.TO_REDIRECT and role == self.redirector:
             self.stage = Stage.TO_SHOOTER
-        elif self.stage in (Stage.TO_REDIRECT, Stage.TO_SHOOTER) and role == self.shooter:
+        elif self.stage is Stage.TO_SHOOTER and role == self.shooter:
             self.stage = Stage.SHOT
+        elif self.stage is Stage.TO_REDIRECT and role == self.shooter:
+            # C kicked a ball B's kicker never fired on: not a 1-2-3 (the stage stays)
+            self.metrics["shooter_kicked_before_redirect"] = t
+
+    def _stage_passes_to(self, role: str) -> bool:
+        """Whether a first kick by ``role`` now is its pass of the play (A's from the start, B's
+        on the way to it)."""
+        return (self.stage is Stage.HELD and role == "A") or (self.stage is Stage.TO_REDIRECT and role == self.redirector)
 
     def _check_motion(self, t: float, truth) -> None:
         pos = np.asarray(truth.ball_pos, dtype=float)
         if not np.all(np.isfinite(pos)):
-            self._end("out_of_field", "missed_redirect" if self._before_shot() else "wide", t)
+            self._end("out_of_field", self._failure_now(), t)
             return
         if self.stage is Stage.HELD:
             return
@@ -243,22 +343,29 @@ class EpisodeReferee:
             if self._slow_since is None:
                 self._slow_since = t
             elif t - self._slow_since >= STOP_TIME:
-                self._end("ball_stopped", "missed_redirect" if self._before_shot() else "wide", t)
+                self._end("ball_stopped", self._failure_now(), t)
         else:
             self._slow_since = None
 
     def _held(self, truth, pos: np.ndarray) -> bool:
-        """A ball at rest at the shooter's kicker before its shot is received (it shoots from rest
-        next), not stopped; anywhere else a ball at rest ends the play."""
+        """A ball at rest at the shooter's kicker face before its shot is received (it shoots from
+        rest next), not stopped; anywhere else a ball at rest ends the play."""
         if self.stage is not Stage.TO_SHOOTER or self.shooter not in self.roles:
             return False
         rt = truth.robots.get((self.team, self.roles[self.shooter]))
         if rt is None:
             return False
-        return float(np.hypot(*(np.asarray(rt.pos, dtype=float) - pos))) < self.kicker_offset + HELD_REACH
+        rest = self._contact_point(rt)
+        return float(np.hypot(*(rest - pos))) < HELD_REACH
+
+    def _contact_point(self, rt) -> np.ndarray:
+        """[m] the ball's centre resting against the middle of robot ``rt``'s kicker face."""
+        reach = self.kicker_offset + self.ball_radius
+        return np.asarray(rt.pos, dtype=float) + reach * np.array([math.cos(rt.theta), math.sin(rt.theta)])
 
     def _track_closest(self, truth) -> None:
-        """Closest approach of the ball to B's and C's kickers while it travels to them."""
+        """Closest approach of the ball to B's and C's kickers while it travels to them (and to
+        each pass's receiver, with the time and where the receiver's kicker was then)."""
         watch = {Stage.TO_REDIRECT: self.redirector, Stage.TO_SHOOTER: self.shooter}.get(self.stage)
         if watch is None or watch not in self.roles:
             return
@@ -269,6 +376,10 @@ class EpisodeReferee:
         d = float(np.hypot(*(np.asarray(truth.ball_pos, dtype=float) - kicker)))
         if d < self._closest.get(watch, math.inf):
             self._closest[watch] = d
+        w = self._passes[-1] if self._passes else None
+        if w is not None and w.receiver == watch and d < w.closest:
+            c = self._contact_point(rt)
+            w.closest, w.t_closest, w.receiver_at = d, float(truth.time), (float(c[0]), float(c[1]))
 
     def _role_of_last_kick(self) -> str | None:
         ours = [k for k in self.kicks if k.team == self.team]
@@ -304,6 +415,9 @@ class EpisodeReferee:
                         err = math.atan2(out[0] * bc[1] - out[1] * bc[0], float(out @ bc))
                         m["redirect_error_deg"] = math.degrees(err)
         m["kicks"] = [{"t": k.t, "team": k.team, "id": k.robot_id} for k in self.kicks]
+        m["passes"] = [w.summary(self.robot_radius) for w in self._passes]
+        for role, t in self._touched_by.items():
+            m[f"t_touch_{role}"] = t
         return m
 
 

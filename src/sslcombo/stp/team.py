@@ -73,6 +73,12 @@ class TeamAI:
         """Every decision of the selection procedure so far."""
         return self.selector.decisions
 
+    def pass_plan(self) -> dict:
+        """The running play's plan of its passes ((passer, receiver) -> (target [m], planned time
+        [s])); empty without a play that passes."""
+        plan = getattr(self.play, "pass_plan", None)
+        return plan() if plan is not None else {}
+
     def _assign(self, world: WorldState, play: Play) -> dict[str, int]:
         if self.fixed_roles:
             sel = self.selector.roles

@@ -67,6 +67,17 @@ class _Attack(Play):
         self.first_kick: Pass | Shoot | None = None
         self.why = ""  #: what the last ``applicable`` decided, for a person
         self.judgement: dict = {}  #: what it rests on (JSON-able: margins [s], angles [rad], spots [m])
+        #: (passer, receiver) -> (the receiver's contact point, planned pass time [s]) once built
+        self._plan: dict = {}
+
+    def pass_plan(self) -> dict:
+        """What the play plans for each of its passes: (passer, receiver) -> (target (x, y) [m],
+        planned time from the passer's kick to the arrival [s]). Empty before its steps are built."""
+        out = {}
+        for key, (target, duration) in self._plan.items():
+            p = np.asarray(target(), dtype=float)
+            out[key] = ((float(p[0]), float(p[1])), float(duration))
+        return out
 
     def _kicked(self) -> bool:
         k = self.first_kick
@@ -156,6 +167,7 @@ class DirectPlay(_Attack):
         kick = Pass(ctx.skill, c.contact_point, p.pass_speed)
         self.first_kick = kick
         t_ac = pass_time(ctx.ball, ball0, self.c_spot, p.pass_speed)
+        self._plan = {("A", "C"): (c.contact_point, t_ac)}
         hold_a = Hold(ctx.skill)
         pos_c = PositionForRedirect(c, "position-for-shot")  # C is the pass's receiver: it reacts to it
         return [
@@ -242,6 +254,7 @@ class OneTwoThreePlay(_Attack):
         self.first_kick = kick
         t_ab = pass_time(ctx.ball, ball0, self.b_spot, p.pass_speed)
         t_bc = pass_time(ctx.ball, self.b_spot, self.c_spot, max(p.redirect_speed, 0.5))
+        self._plan = {("A", "B"): (b.contact_point, t_ab), ("B", "C"): (c.contact_point, t_bc)}
         hold_a = Hold(ctx.skill)
         hold_b = Hold(ctx.skill)
         pos_b, pos_c = PositionForRedirect(b), PositionForShot(c)
