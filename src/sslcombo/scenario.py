@@ -19,6 +19,7 @@ from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
 
+from .ai_presets import parse_ai
 from .data import load_table
 from .errors import ConfigError
 from .geometry.field import Field, load_field
@@ -93,6 +94,8 @@ class Scenario:
     #: which calibrated redirect law B and C aim with: "settled" (the linear law fitted to the
     #: settled ball) or "spin" (the law at the kick plus the kept spin's bent path)
     redirect_aim: str = "spin"
+    #: which AI plays (``ai_presets``): "ours", "paper-2006" or "paper-2006+IMPROVEMENT+..."
+    ai: str = "ours"
 
     @property
     def field(self) -> Field:
@@ -116,7 +119,7 @@ class Scenario:
             "speeds": {"pass": self.speeds.pass_, "redirect": self.speeds.redirect, "shot": self.speeds.shot},
             "trials": self.trials, "seed": self.seed, "jitter": self.jitter, "timeout": self.timeout,
             "source": self.source, "plant": self.plant, "plants": self.plants, "engine": self.engine,
-            "calibration": self.calibration, "redirect_aim": self.redirect_aim,
+            "calibration": self.calibration, "redirect_aim": self.redirect_aim, "ai": self.ai,
         }
 
 
@@ -160,6 +163,7 @@ def validate(s: Scenario) -> None:
     _choice("positioning", s.positioning, ("fixed", "play"))
     _choice("engine", s.engine, ENGINES)
     _choice("redirect_aim", s.redirect_aim, REDIRECT_AIMS)
+    parse_ai(s.ai)
     if not isinstance(s.calibration, str):
         raise ConfigError(f"scenario {s.name!r}: calibration must be '', 'auto' or a file path, got {s.calibration!r}")
     plants = sorted(load_table("plants.toml"))
@@ -198,7 +202,7 @@ def parse(data: dict, source: str = "<dict>") -> Scenario:
     """Build and validate a Scenario from a parsed TOML table."""
     known = {"name", "description", "field", "profile", "opponent_profile", "speed_limit", "vision",
              "b_control", "play", "positioning", "robots", "opponents", "speeds", "trials", "seed",
-             "jitter", "timeout", "extra", "plant", "plants", "engine", "calibration", "redirect_aim"}
+             "jitter", "timeout", "extra", "plant", "plants", "engine", "calibration", "redirect_aim", "ai"}
     unknown = set(data) - known
     if unknown:
         raise ConfigError(f"{source}: unknown keys {sorted(unknown)}; expected some of {sorted(known)}")
@@ -262,6 +266,7 @@ def parse(data: dict, source: str = "<dict>") -> Scenario:
         engine=str(data.get("engine", "mujoco")),
         calibration=str(data.get("calibration", "")),
         redirect_aim=str(data.get("redirect_aim", "spin")),
+        ai=str(data.get("ai", "ours")),
     )
     validate(s)
     return s
@@ -314,7 +319,7 @@ def scenario_table(s: Scenario) -> dict:
         "speeds": {"pass": s.speeds.pass_, "redirect": s.speeds.redirect, "shot": s.speeds.shot},
         "trials": s.trials, "seed": s.seed, "jitter": s.jitter, "timeout": s.timeout,
         "extra": dict(s.extra), "plant": s.plant, "plants": s.plants, "engine": s.engine,
-        "calibration": s.calibration, "redirect_aim": s.redirect_aim,
+        "calibration": s.calibration, "redirect_aim": s.redirect_aim, "ai": s.ai,
     }
     if s.speed_limit is not None:
         t["speed_limit"] = s.speed_limit

@@ -26,6 +26,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from .. import recording
+from ..ai_presets import parse_ai
 from ..errors import ConfigError
 from ..kick_model import RedirectModel
 from ..opponents.team import OpponentTeam
@@ -153,7 +154,9 @@ def build(s: Scenario, seed: int, plant_seed: int | None = None) -> EpisodeSetup
     arrangement.update({("yellow", i): (p.x, p.y, p.theta) for i, p in enumerate(poses.opponents)})
     sim.arrange(arrangement, ball=poses.ball)
     # Each team knows the response of its own robots (radio delay, drive lag, limits): the nominal
-    # one, or the calibrated one; never the plant's draws.
+    # one, or the calibrated one; never the plant's draws. The paper-2006 AI has no such model.
+    if not parse_ai(s.ai).predict_response:
+        response = None
     blue_wm = WorldModel(fld, ball, our_team="blue", attack_positive_x=True, response=response)
     roles = {r: ROLE_IDS[r] for r in s.attackers}
     team = TeamAI(fld, ours, ball, team="blue", params=play_params(s), roles=roles, redirect=redirect, dt=CONTROL_DT,

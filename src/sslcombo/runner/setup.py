@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..ai_presets import parse_ai
 from ..errors import ConfigError
 from ..geometry.field import Field
 from ..profiles import RobotProfile
@@ -46,8 +47,9 @@ class StartPoses:
 
 
 def play_params(s: Scenario) -> PlayParams:
-    """Our team's parameters: the scenario's speeds, B's control, play and positioning, plus any
-    of ``TEAM_KEYS`` from the scenario's ``[extra.team]`` table (e.g. ``pass_test = "region"``)."""
+    """Our team's parameters: the scenario's speeds, B's control, play and positioning, the
+    settings of its AI (``ai_presets``), and any of ``TEAM_KEYS`` from the scenario's
+    ``[extra.team]`` table (e.g. ``pass_test = "region"``), which win over the AI's."""
     team = s.extra.get("team", {}) if isinstance(s.extra, dict) else {}
     if not isinstance(team, dict):
         raise ConfigError(f"scenario {s.name!r}: extra.team must be a table of play parameters, got {team!r}")
@@ -55,7 +57,8 @@ def play_params(s: Scenario) -> PlayParams:
     if unknown:
         raise ConfigError(f"scenario {s.name!r}: unknown play parameters {unknown} in extra.team; "
                           f"expected some of {list(TEAM_KEYS)}")
-    extra = {k: tuple(v) if isinstance(v, list) else v for k, v in team.items()}
+    extra = dict(parse_ai(s.ai).params)
+    extra.update({k: tuple(v) if isinstance(v, list) else v for k, v in team.items()})
     return PlayParams(pass_speed=s.speeds.pass_, redirect_speed=s.speeds.redirect, shot_speed=s.speeds.shot,
                       b_control=s.b_control, play=s.play, positioning=s.positioning, **extra)
 

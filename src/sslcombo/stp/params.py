@@ -20,6 +20,8 @@ PASS_TESTS = ("region", "ball-aware", "both")
 SHOT_TESTS = ("geometric", "ball-aware")
 ARRIVAL_MODELS = ("paper", "reachable-disc", "bang-bang")
 C_FINISH = ("one-touch", "receive")
+KICK_AIMS = ("redirect-model", "face-target")
+MEETING_RULES = ("search", "geometric")
 
 
 def _positive(name: str, v, *, zero_ok: bool = False) -> None:
@@ -53,6 +55,12 @@ class PlayParams:
     region_margin: float = 0.0  #: [s] the pass tests' margin (negative: the "weakened criterion" of sec. 4.3)
     c_control: str = "perpendicular"  #: control mode of C's one-touch shot (the same in every experiment)
     c_finish: str = "one-touch"  #: C's shot: "one-touch" (a direct play at the goal) or "receive", then shoot
+    #: how B and C aim a kick on a moving ball: "redirect-model" (invert the redirect law, from
+    #: where the robot will be at contact) or "face-target" (the paper's: the kicker faces the target)
+    kick_aim: str = "redirect-model"
+    #: B's meeting point in the along-pass-line mode: "search" (the earliest point its kicker can
+    #: reach in time) or "geometric" (the paper-2006 AI's: the point of the path nearest its kicker)
+    meeting_rule: str = "search"
     min_open_angle: float = 0.06  #: [rad] a shoot line needs an open goal interval at least this wide
     #: [rad] a one-touch kick (redirect or shot) is planned only if the ball comes at the kicker
     #: face within this angle of its normal, with the heading the redirect model asks for; at
@@ -88,6 +96,8 @@ class PlayParams:
         _choice("region_model", self.region_model, ARRIVAL_MODELS)
         _choice("c_control", self.c_control, B_CONTROLS)
         _choice("c_finish", self.c_finish, C_FINISH)
+        _choice("kick_aim", self.kick_aim, KICK_AIMS)
+        _choice("meeting_rule", self.meeting_rule, MEETING_RULES)
         if self.min_pass >= self.max_pass:
             raise ConfigError(f"play parameter min_pass ({self.min_pass}) must be < max_pass ({self.max_pass})")
         if self.max_leg_ratio < 1.0:

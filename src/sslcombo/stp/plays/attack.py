@@ -162,7 +162,7 @@ class DirectPlay(_Attack):
         c = RedirectCourse(ctx.skill, self.c_spot, self.goal_aim(lambda w: self.c_spot),
                            lambda w: np.asarray(w.ball.pos, dtype=float), p.shot_speed,
                            p.c_control, float(ctx.ball.speed_after_distance(p.pass_speed, _dist(ball0, self.c_spot))),
-                           face_passer=p.c_finish == "receive")
+                           face_passer=p.c_finish == "receive", **_course_options(p))
         prepare = PrepareKick(ctx.skill, c.contact_point)
         kick = Pass(ctx.skill, c.contact_point, p.pass_speed)
         self.first_kick = kick
@@ -246,9 +246,11 @@ class OneTwoThreePlay(_Attack):
         arrive_b = float(ctx.ball.speed_after_distance(p.pass_speed, _dist(ball0, self.b_spot)))
         # C's course: the ball comes from B's spot at about B's kick speed (docs/plays.md)
         c = RedirectCourse(ctx.skill, self.c_spot, self.goal_aim(lambda w: self.c_spot), lambda w: self.b_spot,
-                           p.shot_speed, p.c_control, max(p.redirect_speed, 0.5), face_passer=p.c_finish == "receive")
+                           p.shot_speed, p.c_control, max(p.redirect_speed, 0.5), face_passer=p.c_finish == "receive",
+                           **_course_options(p))
         b = RedirectCourse(ctx.skill, self.b_spot, Every(c.contact_point, AIM_REFRESH),
-                           lambda w: np.asarray(w.ball.pos, dtype=float), p.redirect_speed, p.b_control, arrive_b)
+                           lambda w: np.asarray(w.ball.pos, dtype=float), p.redirect_speed, p.b_control, arrive_b,
+                           **_course_options(p))
         prepare = PrepareKick(ctx.skill, b.contact_point)
         kick = Pass(ctx.skill, b.contact_point, p.pass_speed)
         self.first_kick = kick
@@ -280,6 +282,11 @@ def _finish(ctx: PlayContext, name: str, others: dict, one_touch: ReceiveAndRedi
         return [PlayStep(name, {**others, "C": one_touch}, ("C",), timeout)]
     return [PlayStep("receive", {**others, "C": Receive(ctx.skill)}, ("C",), timeout),
             PlayStep(name, {**others, "C": Shoot(ctx.skill, ctx.params.shot_speed)}, ("C",), ctx.params.setup_timeout)]
+
+
+def _course_options(p) -> dict:
+    """The receivers' aim and meeting rule from the play parameters (``kick_aim``, ``meeting_rule``)."""
+    return {"face_target": p.kick_aim == "face-target", "geometric_meeting": p.meeting_rule == "geometric"}
 
 
 def _dist(a, b) -> float:

@@ -171,6 +171,16 @@ def aim_for_kick(model: RedirectModel, v_ball, target_dir, kick_speed: float, v_
     return RedirectAim(heading, kick_speed, out_speed, err, vn < 0.0, False)
 
 
+def face_target(v_ball, target_dir, kick_speed: float) -> RedirectAim:
+    """The paper's aim (sec. 4.4 Step 2, "the robot B turns to the robot C"): the kicker faces the
+    target, the kick is ``kick_speed`` [m/s], nothing is done for the incoming ball (the ball is
+    believed to leave along the heading at the kick speed)."""
+    v, d, _ = _inputs(v_ball, target_dir, None)
+    heading = math.atan2(float(d[1]), float(d[0]))
+    n = np.array([math.cos(heading), math.sin(heading)])
+    return RedirectAim(heading, float(kick_speed), float(kick_speed), 0.0, bool(float(v @ n) < 0.0), False)
+
+
 def aim_for_speed(model: RedirectModel, v_ball, target_dir, out_speed: float, max_kick: float,
                   v_contact=None) -> RedirectAim:
     """Heading and kick that send the ball along ``target_dir`` at ``out_speed`` [m/s].

@@ -9,6 +9,10 @@ a little beyond B itself, since the ball cannot pass through B), so B runs along
 meet the ball when Step 3 says it will be there -- forth when it can meet it earlier, back
 when the ball comes faster than thought.
 
+``nearest_meeting`` is the ``along-pass-line`` rule of the ``paper-2006`` AI (``meeting_rule =
+"geometric"``): the point of the predicted path nearest B's kicker as it stands, with no model of
+how fast B gets anywhere (B moves back and forth on the pass line as the prediction moves).
+
 ``perpendicular`` (the improvement, Fig. 10): B moves left and right on the line M through its
 spot perpendicular to its kick line to the target, keeping its distance along the kick line.
 The meeting point is where the path crosses M. Where the path runs (nearly) parallel to M --
@@ -86,6 +90,12 @@ def perpendicular_meeting(path: BallPath, spot_contact, kick_dir, line_weight: f
     rm, dm = float(r @ m), float(d @ m)
     s = -(line_weight * rk * dk + rm * dm) / (line_weight * dk * dk + dm * dm)
     return _meeting(path, s)
+
+
+def nearest_meeting(path: BallPath, contact) -> Meeting:
+    """The point of ``path`` nearest ``contact`` [m] (2,) (the ball's centre at B's kicker as B
+    stands now), and when the ball gets there."""
+    return _meeting(path, path.along(np.asarray(contact, dtype=float)))
 
 
 def along_line_meeting(path: BallPath, robot_pos, robot_vel, centre_offset, profile: RobotProfile,

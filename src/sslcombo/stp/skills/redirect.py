@@ -12,6 +12,10 @@ Paper sec. 3, with B's two control modes of sec. 5.3 (see ``meeting``):
   taking the incoming ball (and B's own motion) into account: the inverse of the shared
   ``RedirectModel`` (``aim``). **Step 5**: the command arms the kicker (``KickMode.ON_CONTACT``)
   with the redirect kick speed, so it fires when the ball sensor feels the ball.
+* The ``paper-2006`` AI (``face_target``, ``geometric_meeting``): B's heading is the direction
+  from the meeting point to the target (no compensation for the incoming ball, no prediction of
+  B's own state at contact), and in the ``along-pass-line`` mode the meeting point is the point
+  of the path nearest B's kicker (``meeting.nearest_meeting``), not a search over what B can reach.
 * ``KICKED`` / ``MISSED``: the ball has left B towards the target (within ``success_angle``),
   or it passed, bounced off elsewhere or stopped. Both end the skill (``done``).
 
@@ -34,11 +38,11 @@ from ...errors import ConfigError
 from ...frames import KickMode
 from ...motion.bangbang import Trajectory1D, state_after
 from ...world.state import RobotState, WorldState
-from .aim import RedirectAim, aim_for_kick, aim_for_speed
+from .aim import RedirectAim, aim_for_kick, aim_for_speed, face_target
 from .ball_path import BallPath, ball_path
 from .base import (SkillContext, SkillOutput, as_tuple, command, find_robot, heading_vector, require_point, stop,
                    wrap_angle)
-from .meeting import ControlMode, Meeting, along_line_meeting, perpendicular_meeting
+from .meeting import ControlMode, Meeting, along_line_meeting, nearest_meeting, perpendicular_meeting
 from .spin_aim import aim_with_spin
 from .motion_step import drive_to
 
@@ -75,6 +79,8 @@ class RedirectParams:
     success_angle: float = math.radians(25.0)  #: [rad] outgoing ball within this of the target: KICKED
     miss_behind: float = 0.3  #: [m] the ball is this far past B along its path without a kick: MISSED
     judge_distance: float = 0.2  #: [m] judge the outgoing direction once the ball is this far from the kicker
+    face_target: bool = False  #: the paper's aim: face the target (True), or invert the redirect model
+    geometric_meeting: bool = False  #: along-pass-line: the paper's nearest point (True), or the reachability search
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "mode", ControlMode.parse(self.mode))
@@ -150,6 +156,8 @@ class Redirect:
             d = np.asarray(v_ball, dtype=float) if np.any(v_ball) else np.array([1.0, 0.0])
         vb = np.asarray(v_ball, dtype=float)
         model, kmax = ctx.redirect, ctx.profile.max_kick_speed
+        if p.face_target:
+            return face_target(vb, d, min(kmax if p.kick_speed is None else p.kick_speed, kmax))
         if p.kick_speed is not None:
             def plain(direction):
                 return aim_for_kick(model, vb, direction, min(p.kick_speed, kmax), v_contact)
@@ -313,15 +321,20 @@ class Redirect:
             m = np.array([-k[1], k[0]])
             shapes.append(dbg.Line(as_tuple(self._spot_contact - 0.6 * m), as_tuple(self._spot_contact + 0.6 * m),
                                    "#888888", "M (perpendicular to the kick line)", "debug"))
+        elif p.geometric_meeting:
+            meet = nearest_meeting(path, robot.pos + ctx.contact_offset * heading_vector(self._heading))
         else:
             offset = ctx.contact_offset * heading_vector(self._heading)
             meet = along_line_meeting(path, robot.pos, robot.vel, offset, ctx.profile, p.along_margin,
                                       p.along_samples)
         t_left = meet.t - world.time
-        planned = meet.ball_point - ctx.contact_offset * heading_vector(self._heading)
-        pos_c, theta_c, v_c = self._at_contact(robot, planned, self._heading, t_left)
-        aim_point, aim_vel = self._touch_point(path, meet, pos_c, theta_c)
-        aim = self._kick_for(aim_vel, v_c, aim_point, target)
+        if p.face_target:  # the paper's B: turn to the target from where it meets the ball
+            aim = self._kick_for(meet.ball_vel, None, meet.ball_point, target)
+        else:
+            planned = meet.ball_point - ctx.contact_offset * heading_vector(self._heading)
+            pos_c, theta_c, v_c = self._at_contact(robot, planned, self._heading, t_left)
+            aim_point, aim_vel = self._touch_point(path, meet, pos_c, theta_c)
+            aim = self._kick_for(aim_vel, v_c, aim_point, target)
         self.meeting, self.aim, self._heading = meet, aim, aim.heading
         centre = meet.ball_point - ctx.contact_offset * heading_vector(aim.heading)
         vel = drive_to(ctx, robot, centre, aim.heading, world, robot_id, avoid_ball=False)

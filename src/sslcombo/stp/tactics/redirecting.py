@@ -56,11 +56,13 @@ class RedirectCourse:
 
     ``kick_speed`` [m/s] is added on contact; ``expected_pass_speed`` [m/s] is the speed the pass
     is expected to arrive with, for pre-aiming on the spot; ``face_passer``: face the pass instead
-    (a robot that will receive the ball rather than kick it on).
+    (a robot that will receive the ball rather than kick it on). ``face_target`` and
+    ``geometric_meeting``: the ``paper-2006`` AI's aim and meeting rule (``RedirectParams``).
     """
 
     def __init__(self, ctx: SkillContext, spot, target: Point, passer: Point, kick_speed: float, mode: str,
-                 expected_pass_speed: float, face_passer: bool = False) -> None:
+                 expected_pass_speed: float, face_passer: bool = False, *, face_target: bool = False,
+                 geometric_meeting: bool = False) -> None:
         self.ctx = ctx
         self.spot = np.asarray(spot, dtype=float)
         self.target = target
@@ -68,7 +70,9 @@ class RedirectCourse:
         self.kick_speed = min(float(kick_speed), ctx.profile.max_kick_speed)
         self.expected_pass_speed = max(float(expected_pass_speed), 0.3)
         self.skill = Redirect(ctx, RedirectParams(mode=mode, kick_speed=float(kick_speed),
-                                                       expected_pass_speed=self.expected_pass_speed))
+                                                  expected_pass_speed=self.expected_pass_speed,
+                                                  face_target=face_target, geometric_meeting=geometric_meeting))
+        self.face_target = face_target
         self.face_passer = face_passer  #: pre-aim at the passer (to receive) instead of for the redirect
         self.ticked = False  #: the skill has run (before that, only the pre-aim is used)
         self._pre: tuple[float, float] | None = None  # (world time, pre-aim heading) of the last call
@@ -88,7 +92,10 @@ class RedirectCourse:
         d = np.asarray(self.target(world), dtype=float) - self.spot
         if math.hypot(d[0], d[1]) < 1e-6:
             d = u if n > 1e-6 else np.array([1.0, 0.0])
-        heading = aim_for_kick(self.ctx.redirect, v_in, d, self.kick_speed).heading
+        if self.face_target:
+            heading = math.atan2(d[1], d[0])
+        else:
+            heading = aim_for_kick(self.ctx.redirect, v_in, d, self.kick_speed).heading
         self._pre = (world.time, heading)
         return heading
 
