@@ -38,13 +38,16 @@ class RunOptions:
     plants: int | None = None  #: replaces every scenario's number of plants (0: one per trial)
     engine: str | None = None  #: replaces every scenario's engine ("mujoco", "rsim")
     calibration: str | None = None  #: replaces every scenario's calibration ("auto" or a file)
+    ai: str | None = None  #: replaces every scenario's AI ("ours", "paper-2006", ...: ``ai_presets``)
+    vision: str | None = None  #: replaces every scenario's vision profile (``data/vision.toml``)
 
 
 def on_test_bed(s: Scenario, plant: str | None = None, plants: int | None = None, engine: str | None = None,
-                calibration: str | None = None) -> Scenario:
-    """``s`` on another test bed; its name says which (``experiment-3@varied``, ``experiment-3+rsim``,
-    ``experiment-3~cal`` with a calibration), so that its trials are journaled apart from the
-    scenario's own."""
+                calibration: str | None = None, ai: str | None = None, vision: str | None = None) -> Scenario:
+    """``s`` on another test bed, or played by another AI; its name says which
+    (``experiment-3@varied``, ``experiment-3+rsim``, ``experiment-3~cal`` with a calibration,
+    ``experiment-3,vision=ssl-2006``, ``experiment-3,ai=paper-2006``), so that its trials are
+    journaled apart from the scenario's own."""
     changes, name = {}, s.name
     if plant is not None and plant != s.plant:
         changes["plant"], name = plant, f"{name}@{plant}"
@@ -57,6 +60,10 @@ def on_test_bed(s: Scenario, plant: str | None = None, plants: int | None = None
     if calibration is not None and calibration != s.calibration:
         tag = "cal" if calibration == "auto" else "cal-" + Path(calibration).stem
         changes["calibration"], name = calibration, f"{name}~{tag}"
+    if vision is not None and vision != s.vision:
+        changes["vision"], name = vision, f"{name},vision={vision}"
+    if ai is not None and ai != s.ai:
+        changes["ai"], name = ai, f"{name},ai={ai}"
     return s.with_(name=name, **changes) if changes else s
 
 
@@ -72,7 +79,8 @@ def run_many(scenarios: list[Scenario], out: str | Path, opts: RunOptions, *, st
     out = Path(out)
     if opts.seed is not None:
         scenarios = [s.with_(seed=opts.seed) for s in scenarios]
-    scenarios = [on_test_bed(s, opts.plant, opts.plants, opts.engine, opts.calibration) for s in scenarios]
+    scenarios = [on_test_bed(s, opts.plant, opts.plants, opts.engine, opts.calibration, opts.ai, opts.vision)
+                 for s in scenarios]
     names = [s.name for s in scenarios]
     if len(set(names)) != len(names):
         raise ConfigError(f"scenario names must be distinct in one run, got {names}")
@@ -103,9 +111,8 @@ def trajectories_png(ts: TrialSet, path: Path) -> Path | None:
     return path
 
 
-def write_results(sets: list[TrialSet], out: str | Path, stem: str, *, workers: int, backend: str,
-                  title: str, plots: bool = True, command: str | None = None) -> dict:
-    """Write ``<out>/<stem>.json``, ``<stem>.md`` and one trajectory plot per scenario."""
+def entries_of(sets: list[TrialSet], out: str | Path, *, plots: bool = True) -> list[dict]:
+    """The result entries of ``sets``, each with its trajectory plot (``<out>/<name>-trajectories.png``)."""
     out = Path(out)
     entries = []
     for ts in sets:
@@ -114,7 +121,14 @@ def write_results(sets: list[TrialSet], out: str | Path, stem: str, *, workers: 
             png = trajectories_png(ts, out / f"{ts.scenario.name}-trajectories.png")
             e["trajectories"] = png.name if png else None
         entries.append(e)
-    doc = document(entries, workers=workers, backend=backend, command=command)
+    return entries
+
+
+def write_results(sets: list[TrialSet], out: str | Path, stem: str, *, workers: int, backend: str,
+                  title: str, plots: bool = True, command: str | None = None) -> dict:
+    """Write ``<out>/<stem>.json``, ``<stem>.md`` and one trajectory plot per scenario."""
+    out = Path(out)
+    doc = document(entries_of(sets, out, plots=plots), workers=workers, backend=backend, command=command)
     write_json(doc, out / f"{stem}.json")
     write_atomic(out / f"{stem}.md", markdown(doc, title))
     return doc

@@ -45,11 +45,22 @@ def _common(default_trials: int | None, trials_help: str):
             click.option("--calibration", default=None, metavar="FILE|auto",
                          help="What the AI believes: a calibration file (sslcombo calibrate), or 'auto' to "
                               "calibrate each plant on its own test bed first (cached) [default: nominal models]."),
+            click.option("--ai", default=None, metavar="NAME",
+                         help="Which AI plays: 'ours', 'paper-2006' (the paper's system) or "
+                              "'paper-2006+IMPROVEMENT+...' [default: the scenario's, ours]."),
+            click.option("--vision", type=click.Choice(_vision_names()), default=None,
+                         help="The vision profile [default: the scenario's, realistic]."),
         ]
         for o in reversed(opts):
             f = o(f)
         return f
     return deco
+
+
+def _vision_names() -> list[str]:
+    from ..data import load_table
+
+    return sorted(load_table("vision.toml"))
 
 
 def _plant_names() -> list[str]:
@@ -59,14 +70,20 @@ def _plant_names() -> list[str]:
 
 
 def _options(trials, workers, backend, scheduler, seed, fresh, record, progress, plant=None, plants=None,
-             engine=None, calibration=None):
+             engine=None, calibration=None, ai=None, vision=None):
+    from ..ai_presets import parse_ai
     from .batch import RunOptions
 
     if scheduler and backend != "dask":
         raise click.BadParameter("--scheduler needs --backend dask", param_hint="--scheduler")
+    if ai is not None:
+        try:
+            parse_ai(ai)
+        except SslComboError as exc:
+            raise click.BadParameter(str(exc), param_hint="--ai") from None
     return RunOptions(trials=trials, workers=workers, backend=backend, scheduler=scheduler, seed=seed,
                       fresh=fresh, record=record, progress=progress, plant=plant, plants=plants, engine=engine,
-                      calibration=calibration)
+                      calibration=calibration, ai=ai, vision=vision)
 
 
 def _guard(f):
@@ -101,24 +118,27 @@ def _console():
 
 
 @click.command()
-@_common(400, "Trials per experiment (about +-5 points of 95 % CI).")
+@_common(200, "Trials per experiment and system (about +-7 points of 95 % CI).")
 @click.option("--out", type=click.Path(file_okay=False), default="results", show_default=True,
               help="Output directory.")
 @_guard
 def reproduce(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine, calibration,
-              out):
-    """Reproduce the paper's Table 1: the three experiments, side by side with the paper.
+              ai, vision, out):
+    """Reproduce the paper's Table 1 twice: the paper's 2006 system and ours, beside the paper.
 
-    Writes OUT/table1.json, OUT/table1.md and OUT/experiment-N-trajectories.png; the trials
-    are journaled under OUT/runs/ (an interrupted run resumes).
+    Runs on the 'varied' plant unless --plant says otherwise; --ai runs one system only.
+    Writes OUT/table1.json (OUT/table1-VISION.json with --vision), OUT/table1.md and a
+    trajectory plot per scenario; the trials are journaled under OUT/runs/ (an interrupted run
+    resumes).
     """
     from .table1 import reproduce as run
 
     opts = _options(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine,
-                    calibration)
+                    calibration, ai, vision)
     con = _console()
     doc = run(out, opts, console=con)
-    con.print(f"wrote {Path(out) / 'table1.json'}, {Path(out) / 'table1.md'} and "
+    stem = f"table1-{vision}" if vision else "table1"
+    con.print(f"wrote {Path(out) / (stem + '.json')}, {Path(out) / (stem + '.md')} and "
               f"{sum(1 for e in doc['experiments'] if e.get('trajectories'))} trajectory plot(s) in {out}/")
     _fail_on_errors(doc)
 
@@ -130,7 +150,7 @@ def reproduce(trials, workers, backend, scheduler, seed, fresh, record, progress
               help="Output directory.")
 @_guard
 def run(scenario_file, trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine,
-        calibration, out):
+        calibration, ai, vision, out):
     """Run any scenario file (or a shipped scenario's name) for N trials.
 
     Writes OUT/result.json (the same format as table1.json), OUT/result.md and a trajectory
@@ -142,7 +162,7 @@ def run(scenario_file, trials, workers, backend, scheduler, seed, fresh, record,
 
     s = load_scenario(scenario_file)
     opts = _options(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine,
-                    calibration)
+                    calibration, ai, vision)
     sets, w, b = run_many([s], out, opts)
     doc = write_results(sets, out, "result", workers=w, backend=b, title=f"Success rate: {s.name}")
     con = _console()
@@ -162,11 +182,12 @@ def _study_command(name: str, default_trials: int, doc: str):
     @click.option("--out", type=click.Path(file_okay=False), default="results", show_default=True,
                   help="Output directory (files go to OUT/study/).")
     @_guard
-    def cmd(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine, calibration, out):
+    def cmd(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine, calibration,
+            ai, vision, out):
         from .studies import STUDIES, run_studies
 
         opts = _options(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine,
-                    calibration)
+                        calibration, ai, vision)
         names = list(STUDIES) if name == "all" else [name]
         docs = run_studies(names, out, opts)
         click.echo(f"wrote {', '.join(names)} to {Path(out) / 'study'}/")
@@ -196,7 +217,7 @@ _study_command("all", 100, "Every study.")
               help="Output directory (files go to OUT/study/).")
 @_guard
 def engines_cmd(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine,
-                calibration, rsim_trials, beds, out):
+                calibration, ai, vision, rsim_trials, beds, out):
     """Experiments 1-3 on MuJoCo with each plant profile and on rSim: the AI on test beds it does not know."""
     from .backends import make_backend
     from .engines_study import TEST_BEDS, engines
@@ -211,7 +232,8 @@ def engines_cmd(trials, workers, backend, scheduler, seed, fresh, record, progre
         if bad:
             raise click.BadParameter(f"unknown test beds {bad}; expected some of {list(known)}", param_hint="--beds")
         chosen = tuple(known[b] for b in names)
-    opts = _options(trials, workers, backend, scheduler, seed, fresh, record, progress, None, plants, None, calibration)
+    opts = _options(trials, workers, backend, scheduler, seed, fresh, record, progress, None, plants, None, calibration,
+                    ai, vision)
     be = make_backend(opts.backend, opts.workers, opts.scheduler)
     try:
         doc = engines(out, opts, backend=be, rsim_trials=rsim_trials, beds=chosen)

@@ -188,23 +188,34 @@ def markdown(doc: dict, title: str = "Success rate of the 1-2-3 shoot (Table 1)"
     errs = [f"{e['name']}: {e['errors']}" for e in doc["experiments"] if e.get("errors")]
     if errs:
         lines += ["Trials that raised an error (left out, retried on the next run): " + "; ".join(errs), ""]
+    crit = [(e["name"], e.get("pass_criteria") or {}) for e in doc["experiments"]]
+    if any(pc for _, pc in crit):
+        lines += ["League pass criteria (% of the passes kicked: ball within one robot radius of the receiver's "
+                  "kicker / receiver within 0.5 m of the planned target / arrival within 0.35 s of the planned time):", ""]
+        for name, pc in crit:
+            parts = [f"{p} ({d['kicked']}): " + " / ".join(_pct(d[c]["rate"]) if d.get(c) else "–" for c in PASS_CRITERIA)
+                     for p, d in pc.items()]
+            lines.append(f"- {name}: " + ("; ".join(parts) if parts else "no pass kicked"))
+        lines.append("")
     return "\n".join(lines)
 
 
-def print_table(doc: dict, console=None, title: str = "Table 1: success rate of the 1-2-3 shoot") -> None:
-    """Print the result table to the console (rich), compact enough for 80 columns."""
+def print_table(doc: dict, console=None, title: str = "Table 1: success rate of the 1-2-3 shoot",
+                measured: str = "Ours") -> None:
+    """Print the result table to the console (rich), compact enough for 80 columns (an entry's
+    ``label``, when it has one, stands for its name; ``measured`` heads the measured column)."""
     from rich import box
     from rich.console import Console
     from rich.table import Table
 
     console = console or Console()
     t = Table(title=title, box=box.SIMPLE_HEAD, padding=(0, 1), collapse_padding=True, pad_edge=False)
-    for c in ("Experiment", "Paper", "Ours", "95% CI", "miss", "bnc", "int", "saved", "wide", "t/o"):
+    for c in ("Experiment", "Paper", measured, "95% CI", "miss", "bnc", "int", "saved", "wide", "t/o"):
         t.add_column(c, justify="left" if c == "Experiment" else "right", no_wrap=True)
     for e in doc["experiments"]:
         p, m = e["paper"], e["measured"]
         f = e["failures"]
-        t.add_row(e["name"], f"{p['success']}/{p['trials']} {_pct(p['rate'])}%" if p else "–",
+        t.add_row(e.get("label", e["name"]), f"{p['success']}/{p['trials']} {_pct(p['rate'])}%" if p else "–",
                   f"{m['success']}/{m['trials']} {_pct(m['rate'])}%" + ("" if e.get("complete", True) else "*"),
                   _ci(m["ci95"]), *(str(f.get(c, 0)) for c in FAILURE_CLASSES))
     console.print(t)
