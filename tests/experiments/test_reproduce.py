@@ -37,9 +37,10 @@ def _journal_records(path: Path):
 
 @pytest.fixture(scope="module")
 def straight(tmp_path_factory):
-    """The reproduction, straight through, on 2 workers."""
+    """The reproduction (our AI, on the exact plant: the scenarios' own test bed), straight through, on 2 workers."""
     out = tmp_path_factory.mktemp("straight")
-    doc = reproduce(out, RunOptions(trials=TRIALS, workers=2, record=1, progress=False), command="pytest")
+    doc = reproduce(out, RunOptions(trials=TRIALS, workers=2, record=1, progress=False, plant="exact", ai="ours"),
+                    command="pytest")
     return out, doc
 
 
@@ -47,9 +48,10 @@ def test_table1_json_schema(straight):
     out, doc = straight
     on_disk = json.loads((out / "table1.json").read_text())
     assert on_disk == doc
-    for key in ("sslcombo", "command", "date", "workers", "experiments"):
+    for key in ("sslcombo", "command", "date", "workers", "experiments", "systems", "plant"):
         assert key in doc
-    assert doc["workers"] == 2
+    assert doc["workers"] == 2 and doc["plant"] == "exact" and list(doc["systems"]) == ["ours"]
+    assert doc["systems"]["ours"] == doc["experiments"]
     assert [e["name"] for e in doc["experiments"]] == list(EXPERIMENTS)
     paper = {"experiment-1": (4, 20), "experiment-2": (12, 20), "experiment-3": (18, 20)}
     for e in doc["experiments"]:
@@ -68,6 +70,20 @@ def test_table1_json_schema(straight):
     assert md.count("| experiment-") == 3
     pngs = sorted(p.name for p in out.glob("experiment-*-trajectories.png"))
     assert pngs == [f"{n}-trajectories.png" for n in EXPERIMENTS]
+
+
+def test_table1_has_both_systems_on_the_varied_plant(tmp_path):
+    doc = reproduce(tmp_path, RunOptions(trials=1, workers=1, record=0, progress=False), command="pytest")
+    assert doc["plant"] == "varied" and list(doc["systems"]) == ["paper-2006", "ours"]
+    assert [e["name"] for e in doc["systems"]["paper-2006"]] == [f"{n}@varied,ai=paper-2006" for n in EXPERIMENTS]
+    assert [e["name"] for e in doc["systems"]["ours"]] == [f"{n}@varied" for n in EXPERIMENTS]
+    for system, entries in doc["systems"].items():
+        for e in entries:
+            assert e["system"] == system == e["config"]["ai"] and e["config"]["plant"] == "varied"
+            assert "pass_criteria" in e
+    assert len(doc["experiments"]) == 6
+    md = (tmp_path / "table1.md").read_text()
+    assert "paper-2006" in md and md.count("| experiment-") == 6
 
 
 def test_every_trial_is_classified(straight):
