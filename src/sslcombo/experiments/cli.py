@@ -188,7 +188,7 @@ def _study_command(name: str, default_trials: int, doc: str):
 
         opts = _options(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine,
                         calibration, ai, vision)
-        names = list(STUDIES) if name == "all" else [name]
+        names = [n for n in STUDIES if n != "ablation"] if name == "all" else [name]  # the ablation is its own
         docs = run_studies(names, out, opts)
         click.echo(f"wrote {', '.join(names)} to {Path(out) / 'study'}/")
         errors = sum(e.get("errors", 0) for d in docs.values() for e in d.get("experiments", ())) + \
@@ -203,6 +203,8 @@ _study_command("2x2", 400, "Both arrangements (90 and 30 deg) x both control mod
 _study_command("angle", 100, "Success rate against the redirect angle at B (0-120 deg), both modes.")
 _study_command("distance", 100, "Success rate against the pass distance A-B, both modes.")
 _study_command("opponents", 100, "Shot vs direct pass vs 1-2-3 against an active goalie and an interceptor.")
+_study_command("ablation", 100, "From the paper's 2006 system, our improvements one at a time: points gained "
+               "in each experiment and on random arrangements (on the varied plant unless --plant).")
 _study_command("all", 100, "Every study.")
 
 

@@ -204,7 +204,14 @@ def opponents(out: str | Path, opts: RunOptions, *, backend=None) -> dict:
     return doc
 
 
-STUDIES = {"2x2": two_by_two, "angle": angle_sweep, "distance": distance_sweep, "opponents": opponents}
+def _ablation(out, opts: RunOptions, *, backend=None) -> dict:
+    from .ablation import ablation
+
+    return ablation(out, opts, backend=backend)
+
+
+STUDIES = {"2x2": two_by_two, "angle": angle_sweep, "distance": distance_sweep, "opponents": opponents,
+           "ablation": _ablation}
 
 
 def run_studies(names, out, opts: RunOptions) -> dict:
