@@ -91,18 +91,20 @@ def _variant(s: Scenario, ai: str, calibration: str) -> Scenario:
     return on_test_bed(s, ai=ai)
 
 
-def ablation(out: str | Path, opts: RunOptions, *, backend=None) -> dict:
-    """Run the ablation; writes study/ablation.json and .md; the document."""
+def ablation(out: str | Path, opts: RunOptions, *, backend=None, rows=ROWS,
+             arrangements: int = RANDOM_ARRANGEMENTS) -> dict:
+    """Run the ablation (``rows``, the first of which is the base the gains are counted from;
+    ``arrangements`` random ones); writes study/ablation.json and .md; the document."""
     out = Path(out)
     trials = opts.trials or 100
-    per_arr = max(1, math.ceil(trials / RANDOM_ARRANGEMENTS))
+    per_arr = max(1, math.ceil(trials / arrangements))
     base = replace(opts, ai=None, calibration=None, plant=opts.plant or TABLE1_PLANT, trials=None)
     exps = [on_test_bed(load_scenario(n), base.plant, base.plants, base.engine, None, None, base.vision)
             for n in EXPERIMENTS]
     arrs = [on_test_bed(s, base.plant, base.plants, base.engine, None, None, base.vision)
-            for s in random_arrangements()]
+            for s in random_arrangements(arrangements)]
     cells: dict = {}  # (row, column) -> list of scenarios
-    for label, ai, cal in ROWS:
+    for label, ai, cal in rows:
         selection_only = any(ai.endswith(f"+{imp}") for imp in SELECTION_ONLY)
         for s in exps:
             if not selection_only:
@@ -111,9 +113,9 @@ def ablation(out: str | Path, opts: RunOptions, *, backend=None) -> dict:
     scenarios = [s for group in cells.values() for s in group]
     sets, workers, bname = run_many(scenarios, out, base, backend=backend)
     by_name = {ts.scenario.name: ts for ts in sets}
-    rows = []
+    out_rows = []
     base_rates: dict = {}
-    for label, ai, cal in ROWS:
+    for label, ai, cal in rows:
         row = {"row": label, "ai": ai, "calibration": cal, "cells": {}}
         for col in COLUMNS:
             group = cells.get((label, col))
@@ -135,16 +137,17 @@ def ablation(out: str | Path, opts: RunOptions, *, backend=None) -> dict:
                                          "pass_ab": round(geometry(ts.scenario).pass_ab, 2),
                                          "success": ts.summary()["success"], "trials": ts.summary()["trials"]}
                                         for ts in tss]
-            if label == "paper-2006":
+            if label == rows[0][0]:
                 base_rates[col] = summ["rate"]
             b = base_rates.get(col)
             cell["gain_points"] = None if b is None or summ["rate"] is None else 100.0 * (summ["rate"] - b)
             row["cells"][col] = cell
-        rows.append(row)
+        out_rows.append(row)
     doc = {"format": "sslcombo-study", "version": 1, "sslcombo": __version__, "study": "ablation",
            "command": document([], workers=workers, backend=bname)["command"], "workers": workers,
            "backend": bname, "plant": base.plant, "vision": base.vision, "trials_per_experiment": trials,
-           "trials_per_arrangement": per_arr, "columns": list(COLUMNS), "rows": rows}
+           "trials_per_arrangement": per_arr, "arrangements": arrangements, "base": rows[0][0],
+           "columns": list(COLUMNS), "rows": out_rows}
     d = out / STUDY_DIR
     write_json(doc, d / "ablation.json")
     write_atomic(d / "ablation.md", ablation_markdown(doc))
@@ -171,7 +174,7 @@ def ablation_markdown(doc: dict) -> str:
         lines.append(f"| {r['row']} | " + " | ".join(_fmt(r["cells"][c]) for c in cols) + " |")
     lines += ["", f"Rates with 95 % Wilson intervals and the gain over paper-2006 in points; "
                   f"{doc['trials_per_experiment']} trials per experiment, random: "
-                  f"{doc['trials_per_arrangement']} trials on each of {RANDOM_ARRANGEMENTS} arrangements. "
+                  f"{doc['trials_per_arrangement']} trials on each of {doc['arrangements']} arrangements. "
                   "n/a: the experiments force the play, so the selection's tests decide nothing there.",
               "", f"Command: `{doc['command']}`, sslcombo {doc['sslcombo']}.", ""]
     return "\n".join(lines)
