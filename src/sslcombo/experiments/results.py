@@ -227,6 +227,26 @@ def print_table(doc: dict, console=None, title: str = "Table 1: success rate of 
         console.print("[bold red]also:[/] " + "; ".join(extra))
 
 
+def print_side_by_side(columns: dict, console=None, title: str = "") -> None:
+    """Print one row per experiment with the paper's rate and each column's (``columns``: heading ->
+    the entries, in the same experiment order), each with its 95 % interval."""
+    from rich import box
+    from rich.console import Console
+    from rich.table import Table
+
+    console = console or Console()
+    t = Table(title=title, box=box.SIMPLE_HEAD, padding=(0, 1), collapse_padding=True, pad_edge=False)
+    t.add_column("Experiment", no_wrap=True)
+    for c in ("Paper", *columns):
+        t.add_column(c, justify="right", no_wrap=True)
+    for row in zip(*columns.values()):
+        p = row[0]["paper"]
+        cells = [f"{_pct(p['rate'])}% ({_ci(p['ci95'])})" if p else "–"]
+        cells += [f"{_pct(e['measured']['rate'])}% ({_ci(e['measured']['ci95'])})" for e in row]
+        t.add_row(row[0].get("label", row[0]["name"]), *cells)
+    console.print(t)
+
+
 def error_summary(doc: dict) -> str | None:
     """A one-line account of the trials that raised, or None when none did."""
     total = sum(e.get("errors", 0) for e in doc["experiments"])

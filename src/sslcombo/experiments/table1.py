@@ -38,7 +38,7 @@ def reproduce(out: str | Path = "results", opts: RunOptions = RunOptions(trials=
     and the trajectory plots; the document."""
     from dataclasses import replace
 
-    from .results import print_table
+    from .results import print_side_by_side, print_table
 
     out = Path(out)
     systems = (opts.ai,) if opts.ai else SYSTEMS
@@ -67,4 +67,8 @@ def reproduce(out: str | Path = "results", opts: RunOptions = RunOptions(trials=
                                             + (f", vision {opts.vision}" if opts.vision else ""),
                         measured="2006" if ai == "paper-2006" else "Ours")
     write_atomic(out / f"{stem}.md", "\n".join(parts))
+    if console is not None and len(systems) > 1:
+        print_side_by_side({ai: by_system[ai] for ai in systems}, console,
+                           title=f"Table 1 side by side: success % (95 % CI), plant {base.plant}"
+                                 + (f", vision {opts.vision}" if opts.vision else ""))
     return doc
