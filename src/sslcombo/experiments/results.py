@@ -5,8 +5,12 @@ command, date, workers, backend, ``versions`` of Python and the packages the phy
 figures depend on) and a list ``experiments``; each entry has ``name``,
 ``paper: {success, trials, rate, ci95}`` (null when the scenario has no paper figures),
 ``measured: {success, trials, rate, ci95: [low, high]}``, ``failures`` (counts by class),
-``failure_rates``, ``scenario`` (the file used), ``seed``, the full scenario ``config`` and
-medians of per-trial metrics. Files are written atomically.
+``failure_rates``, ``scenario`` (the file used), ``seed``, the full scenario ``config``,
+medians of per-trial metrics and ``pass_criteria``: per pass of the play (``A-B``, ``B-C``,
+``A-C``), the rates of the league's criteria over the trials in which the pass was kicked
+(``runner.outcome``: the ball within one robot radius of the receiver's kicker, the receiver
+within 0.5 m of the planned target, the arrival within 0.35 s of the planned time). Files are
+written atomically.
 """
 
 from __future__ import annotations
@@ -22,7 +26,7 @@ from pathlib import Path
 from .. import __version__
 from ..runner.outcome import FAILURE_CLASSES
 from .montecarlo import TrialSet
-from .stats import wilson
+from .stats import rate, wilson
 
 FORMAT = "sslcombo-results"
 VERSION = 1
@@ -54,6 +58,27 @@ def _medians(records) -> dict:
     return out
 
 
+PASS_CRITERIA = ("ball_at_kicker", "receiver_on_target", "on_time")  #: the league's per-pass criteria
+
+
+def pass_criteria(records) -> dict:
+    """``{pass: {"kicked": n, criterion: {count, rate, ci95}}}`` over the trials' ``metrics.passes``
+    (a criterion's rate is over the passes for which it was judged: with a plan for the two
+    that need one)."""
+    out: dict = {}
+    for r in records:
+        m = r.get("metrics") if isinstance(r, dict) else None
+        for p in (m or {}).get("passes", ()) if isinstance(m, dict) else ():
+            d = out.setdefault(p["pass"], {"kicked": 0, **{c: [0, 0] for c in PASS_CRITERIA}})
+            d["kicked"] += 1
+            for c in PASS_CRITERIA:
+                if c in p:
+                    d[c][0] += bool(p[c])
+                    d[c][1] += 1
+    return {name: {"kicked": d["kicked"], **{c: (rate(*d[c]) if d[c][1] else None) for c in PASS_CRITERIA}}
+            for name, d in sorted(out.items())}
+
+
 def entry(ts: TrialSet, *, root: Path | None = None) -> dict:
     """The result entry of one scenario's trials."""
     s = ts.summary()
@@ -80,6 +105,7 @@ def entry(ts: TrialSet, *, root: Path | None = None) -> dict:
         "trials_requested": ts.trials,
         "config": sc.to_dict(),
         "metric_medians": _medians(ts.records),
+        "pass_criteria": pass_criteria(ts.records),
         "journal": str(journal),
     }
     errs = [r for r in ts.records if r.get("cls") == "error"]
@@ -181,30 +207,42 @@ def markdown(doc: dict, title: str = "Success rate of the 1-2-3 shoot (Table 1)"
     errs = [f"{e['name']}: {e['errors']}" for e in doc["experiments"] if e.get("errors")]
     if errs:
         lines += ["Trials that raised an error (left out, retried on the next run): " + "; ".join(errs), ""]
+    crit = [(e["name"], e.get("pass_criteria") or {}) for e in doc["experiments"]]
+    if any(pc for _, pc in crit):
+        lines += ["League pass criteria (% of the passes kicked: ball within one robot radius of the receiver's "
+                  "kicker / receiver within 0.5 m of the planned target / arrival within 0.35 s of the planned time):", ""]
+        for name, pc in crit:
+            parts = [f"{p} ({d['kicked']}): " + " / ".join(_pct(d[c]["rate"]) if d.get(c) else "–" for c in PASS_CRITERIA)
+                     for p, d in pc.items()]
+            lines.append(f"- {name}: " + ("; ".join(parts) if parts else "no pass kicked"))
+        lines.append("")
     return "\n".join(lines)
 
 
 #: printed under the console table: what its short column names mean (runner/outcome.py's classes)
 TABLE_LEGEND = ("Paper, Ours: goals/trials and %; 95% CI: Wilson score interval of ours. Failures (trials): "
-                "miss = missed redirect (the ball never got to the shooter C), int = intercepted (an opponent "
-                "touched it before the shot), saved (an opponent touched the shot), wide (the shot left the "
-                "field or stopped outside the goal), t/o = timeout (the time limit came first).")
+                "miss = missed redirect (the ball never got to the shooter C), bnc = body bounce (the ball "
+                "came off B's body, B's kicker never fired), int = intercepted (an opponent touched it before "
+                "the shot), saved (an opponent touched the shot), wide (the shot left the field or stopped "
+                "outside the goal), t/o = timeout (the time limit came first).")
 
 
-def print_table(doc: dict, console=None, title: str = "Table 1: success rate of the 1-2-3 shoot") -> None:
-    """Print the result table to the console (rich), compact enough for 80 columns."""
+def print_table(doc: dict, console=None, title: str = "Table 1: success rate of the 1-2-3 shoot",
+                measured: str = "Ours") -> None:
+    """Print the result table to the console (rich), compact enough for 80 columns (an entry's
+    ``label``, when it has one, stands for its name; ``measured`` heads the measured column)."""
     from rich import box
     from rich.console import Console
     from rich.table import Table
 
     console = console or Console()
     t = Table(title=title, box=box.SIMPLE_HEAD, padding=(0, 1), collapse_padding=True, pad_edge=False)
-    for c in ("Experiment", "Paper", "Ours", "95% CI", "miss", "int", "saved", "wide", "t/o"):
+    for c in ("Experiment", "Paper", measured, "95% CI", "miss", "bnc", "int", "saved", "wide", "t/o"):
         t.add_column(c, justify="left" if c == "Experiment" else "right", no_wrap=True)
     for e in doc["experiments"]:
         p, m = e["paper"], e["measured"]
         f = e["failures"]
-        t.add_row(e["name"], f"{p['success']}/{p['trials']} {_pct(p['rate'])}%" if p else "–",
+        t.add_row(e.get("label", e["name"]), f"{p['success']}/{p['trials']} {_pct(p['rate'])}%" if p else "–",
                   f"{m['success']}/{m['trials']} {_pct(m['rate'])}%" + ("" if e.get("complete", True) else "*"),
                   _ci(m["ci95"]), *(str(f.get(c, 0)) for c in FAILURE_CLASSES))
     console.print(t)
@@ -215,6 +253,26 @@ def print_table(doc: dict, console=None, title: str = "Table 1: success rate of 
              for e in doc["experiments"] if any(c not in FAILURE_CLASSES and n for c, n in e["failures"].items())]
     if extra:
         console.print("[bold red]also:[/] " + "; ".join(extra))
+
+
+def print_side_by_side(columns: dict, console=None, title: str = "") -> None:
+    """Print one row per experiment with the paper's rate and each column's (``columns``: heading ->
+    the entries, in the same experiment order), each with its 95 % interval."""
+    from rich import box
+    from rich.console import Console
+    from rich.table import Table
+
+    console = console or Console()
+    t = Table(title=title, box=box.SIMPLE_HEAD, padding=(0, 1), collapse_padding=True, pad_edge=False)
+    t.add_column("Experiment", no_wrap=True)
+    for c in ("Paper", *columns):
+        t.add_column(c, justify="right", no_wrap=True)
+    for row in zip(*columns.values()):
+        p = row[0]["paper"]
+        cells = [f"{_pct(p['rate'])}% ({_ci(p['ci95'])})" if p else "–"]
+        cells += [f"{_pct(e['measured']['rate'])}% ({_ci(e['measured']['ci95'])})" for e in row]
+        t.add_row(row[0].get("label", row[0]["name"]), *cells)
+    console.print(t)
 
 
 def error_summary(doc: dict) -> str | None:

@@ -32,6 +32,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from .. import recording
+from ..ai_presets import parse_ai
 from ..errors import ConfigError
 from ..kick_model import RedirectModel
 from ..opponents.team import OpponentTeam
@@ -45,7 +46,7 @@ from ..stp.team import TeamAI
 from ..world.ball_model import load_ball
 from ..world.model import WorldModel
 from ..world.response import RobotResponse
-from .outcome import EpisodeReferee, trial_class
+from .outcome import EpisodeReferee, PassPlan, trial_class
 from .setup import ROLE_IDS, play_params, start_poses
 
 
@@ -161,7 +162,9 @@ def build(s: Scenario, seed: int, plant_seed: int | None = None, learner=None) -
     arrangement.update({("yellow", i): (p.x, p.y, p.theta) for i, p in enumerate(poses.opponents)})
     sim.arrange(arrangement, ball=poses.ball)
     # Each team knows the response of its own robots (radio delay, drive lag, limits): the nominal
-    # one, or the calibrated one; never the plant's draws.
+    # one, or the calibrated one; never the plant's draws. The paper-2006 AI has no such model.
+    if not parse_ai(s.ai).predict_response:
+        response = None
     blue_wm = WorldModel(fld, ball, our_team="blue", attack_positive_x=True, response=response)
     roles = {r: ROLE_IDS[r] for r in s.attackers}
     params = play_params(s)
@@ -194,7 +197,8 @@ def run_episode(scenario: Scenario, seed: int, *, record: bool = False, plant_se
     setup = build(s, seed, plant_seed, learner)
     sim, blue_wm, team, yellow_wm, opponents, ours = (setup.sim, setup.blue_wm, setup.team, setup.yellow_wm,
                                                       setup.opponents, setup.ours)
-    ref = EpisodeReferee(timeout=s.timeout, kicker_offset=ours.kicker_offset, team="blue")
+    ref = EpisodeReferee(timeout=s.timeout, kicker_offset=ours.kicker_offset, team="blue",
+                         ball_radius=sim.config.ball.radius, robot_radius=ours.radius)
     doc = None
     if record:
         doc = recording.new_recording(s.field, {
@@ -217,6 +221,7 @@ def run_episode(scenario: Scenario, seed: int, *, record: bool = False, plant_se
         if yellow_wm is not None:
             yellow_wm.command_sent(yellow.commands, obs.time)
         ref.set_play(blue.play, blue.roles)
+        ref.set_plan({k: PassPlan(*v) for k, v in team.pass_plan().items()})
         last_roles = blue.roles or last_roles
         done = ref.observe(obs.truth, obs.events)
         if ref.kicks and "C" in last_roles and "B" in last_roles and not b_pos_at:

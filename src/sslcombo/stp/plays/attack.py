@@ -67,6 +67,17 @@ class _Attack(Play):
         self.first_kick: Pass | Shoot | None = None
         self.why = ""  #: what the last ``applicable`` decided, for a person
         self.judgement: dict = {}  #: what it rests on (JSON-able: margins [s], angles [rad], spots [m])
+        #: (passer, receiver) -> (the receiver's contact point, planned pass time [s]) once built
+        self._plan: dict = {}
+
+    def pass_plan(self) -> dict:
+        """What the play plans for each of its passes: (passer, receiver) -> (target (x, y) [m],
+        planned time from the passer's kick to the arrival [s]). Empty before its steps are built."""
+        out = {}
+        for key, (target, duration) in self._plan.items():
+            p = np.asarray(target(), dtype=float)
+            out[key] = ((float(p[0]), float(p[1])), float(duration))
+        return out
 
     def _kicked(self) -> bool:
         k = self.first_kick
@@ -151,11 +162,12 @@ class DirectPlay(_Attack):
         c = RedirectCourse(ctx.skill, self.c_spot, self.goal_aim(lambda w: self.c_spot),
                            lambda w: np.asarray(w.ball.pos, dtype=float), p.shot_speed,
                            p.c_control, float(ctx.ball.speed_after_distance(p.pass_speed, _dist(ball0, self.c_spot))),
-                           face_passer=p.c_finish == "receive")
+                           face_passer=p.c_finish == "receive", **_course_options(p))
         prepare = PrepareKick(ctx.skill, c.contact_point)
         kick = Pass(ctx.skill, c.contact_point, p.pass_speed)
         self.first_kick = kick
         t_ac = pass_time(ctx.ball, ball0, self.c_spot, p.pass_speed)
+        self._plan = {("A", "C"): (c.contact_point, t_ac)}
         hold_a = Hold(ctx.skill)
         pos_c = PositionForRedirect(c, "position-for-shot")  # C is the pass's receiver: it reacts to it
         return [
@@ -234,14 +246,17 @@ class OneTwoThreePlay(_Attack):
         arrive_b = float(ctx.ball.speed_after_distance(p.pass_speed, _dist(ball0, self.b_spot)))
         # C's course: the ball comes from B's spot at about B's kick speed (docs/plays.md)
         c = RedirectCourse(ctx.skill, self.c_spot, self.goal_aim(lambda w: self.c_spot), lambda w: self.b_spot,
-                           p.shot_speed, p.c_control, max(p.redirect_speed, 0.5), face_passer=p.c_finish == "receive")
+                           p.shot_speed, p.c_control, max(p.redirect_speed, 0.5), face_passer=p.c_finish == "receive",
+                           **_course_options(p))
         b = RedirectCourse(ctx.skill, self.b_spot, Every(c.contact_point, AIM_REFRESH),
-                           lambda w: np.asarray(w.ball.pos, dtype=float), p.redirect_speed, p.b_control, arrive_b)
+                           lambda w: np.asarray(w.ball.pos, dtype=float), p.redirect_speed, p.b_control, arrive_b,
+                           **_course_options(p))
         prepare = PrepareKick(ctx.skill, b.contact_point)
         kick = Pass(ctx.skill, b.contact_point, p.pass_speed)
         self.first_kick = kick
         t_ab = pass_time(ctx.ball, ball0, self.b_spot, p.pass_speed)
         t_bc = pass_time(ctx.ball, self.b_spot, self.c_spot, max(p.redirect_speed, 0.5))
+        self._plan = {("A", "B"): (b.contact_point, t_ab), ("B", "C"): (c.contact_point, t_bc)}
         hold_a = Hold(ctx.skill)
         hold_b = Hold(ctx.skill)
         pos_b, pos_c = PositionForRedirect(b), PositionForShot(c)
@@ -267,6 +282,11 @@ def _finish(ctx: PlayContext, name: str, others: dict, one_touch: ReceiveAndRedi
         return [PlayStep(name, {**others, "C": one_touch}, ("C",), timeout)]
     return [PlayStep("receive", {**others, "C": Receive(ctx.skill)}, ("C",), timeout),
             PlayStep(name, {**others, "C": Shoot(ctx.skill, ctx.params.shot_speed)}, ("C",), ctx.params.setup_timeout)]
+
+
+def _course_options(p) -> dict:
+    """The receivers' aim and meeting rule from the play parameters (``kick_aim``, ``meeting_rule``)."""
+    return {"face_target": p.kick_aim == "face-target", "geometric_meeting": p.meeting_rule == "geometric"}
 
 
 def _dist(a, b) -> float:
