@@ -45,7 +45,7 @@ def rig(team, protocol="simulation", n=1):
     reports = []
     cfg = AiConfig(team=team, protocol=protocol, vision=Endpoint(LO, 0),
                    simulator=SimulatorPorts(LO, server.port("control"), server.port("blue"), server.port("yellow"),
-                                            server.port("grsim")), status_every=0)
+                                            server.port("grsim")), status_every=0, warm_up=False)
 
     def factory(fld, ball):
         brains.append(DriveForward(team))

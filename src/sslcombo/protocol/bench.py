@@ -60,7 +60,7 @@ def over_udp(steps: int) -> tuple[float, int]:
     sim = _sim()
     server = SimServer(sim, ServerConfig(ports=SimulatorPorts(LOOPBACK, 0, 0, 0, 0), vision_targets=(),
                                          speed=math.inf, status_every=0))
-    cfg = AiConfig(team="blue", vision=Endpoint(LOOPBACK, 0), field_name="div-b", status_every=0,
+    cfg = AiConfig(team="blue", vision=Endpoint(LOOPBACK, 0), field_name="div-b", status_every=0, warm_up=False,
                    simulator=SimulatorPorts(LOOPBACK, 0, server.port("blue"), server.port("yellow"), 0))
     proc = TeamProcess(cfg, lambda f, b: _Still("blue"))
     server.vision_targets.append(Endpoint(LOOPBACK, proc.vision_port))

@@ -129,6 +129,9 @@ def serve(field_name, vision_name, profile, n_blue, n_yellow, scenario, opponent
 @click.option("--field", "field_name", default=None, help="Field preset (default: from the geometry packet).")
 @click.option("--scenario", default=None, help="Take the play parameters and roles from this scenario.")
 @click.option("--profile", default="modern", show_default=True, help="Our robots' profile.")
+@click.option("--calibration", "calibration_file", default=None, type=click.Path(dir_okay=False),
+              help="What our AI believes about its ball, kickers, redirects and robots: a calibration file "
+                   "(sslcombo calibrate) [default: the nominal models].")
 @click.option("--speed-limit", default=None, type=float, help="[m/s] Cap on our robots' speed.")
 @click.option("--duration", default=None, type=float, help="[s] Stop after this much vision time.")
 @click.option("--idle-timeout", default=None, type=float, help="[s] Stop after this long without vision (once it came).")
@@ -137,10 +140,10 @@ def serve(field_name, vision_name, profile, n_blue, n_yellow, scenario, opponent
 @click.option("--status-every", default=5.0, show_default=True, help="[s] Status line interval (0: never).")
 @click.option("--log-level", default="info", show_default=True, type=click.Choice(["debug", "info", "warning"]))
 def ai(team, target, protocol, vision, referee, no_referee, interfaces, sim_host, control_port, blue_port,
-       yellow_port, grsim_port, side, field_name, scenario, profile, speed_limit, duration, idle_timeout,
-       start_timeout, report, status_every, log_level):
+       yellow_port, grsim_port, side, field_name, scenario, profile, calibration_file, speed_limit, duration,
+       idle_timeout, start_timeout, report, status_every, log_level):
     """Run our AI as one team against a simulator (ours, grSim or the ER-Force simulator)."""
-    from .team_process import AiConfig, TeamProcess, print_report, team_ai_factory
+    from .team_process import AiConfig, TeamProcess, print_report, team_ai_factory, team_beliefs
 
     _logging(log_level)
     preset = TARGETS[target]
@@ -160,7 +163,13 @@ def ai(team, target, protocol, vision, referee, no_referee, interfaces, sim_host
             side=side, field_name=field_name, duration=duration, idle_timeout=idle_timeout,
             start_timeout=start_timeout,
             status_every=status_every)
-        proc = TeamProcess(cfg, team_ai_factory(team, profile, speed_limit, scen),
+        cal = None
+        if calibration_file:
+            from ..calibration.file import load_calibration
+
+            cal = load_calibration(calibration_file)
+        beliefs = team_beliefs(team, profile, speed_limit, scen, cal)
+        proc = TeamProcess(cfg, team_ai_factory(team, profile, speed_limit, scen), beliefs,
                            on_report=print_report if report else None)
     except SslComboError as exc:
         raise click.ClickException(str(exc)) from None

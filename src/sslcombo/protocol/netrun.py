@@ -24,7 +24,7 @@ from .server import ServerConfig, SimServer
 
 log = logging.getLogger("sslcombo.protocol")
 
-READY_TIMEOUT = 120.0  #: [s] for the AI process to import and bind (first numba compile included)
+READY_TIMEOUT = 600.0  #: [s] for the AI process to import, bind and warm up (a cold numba compile included)
 LOCKSTEP_TIMEOUT = 120.0  #: [s] for one AI answer (its first ticks compile kernels; a timeout breaks reproducibility)
 
 
@@ -38,7 +38,7 @@ def _scenario(scenario):
     return scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
 
 
-def scenario_server_parts(scenario, seed: int, opponents_in_server: bool = True):
+def scenario_server_parts(scenario, seed: int, opponents_in_server: bool = True, plant_seed: int | None = None):
     """(simulator, server-side controllers, episode referee) of a scenario episode.
 
     The simulator is set up exactly as ``runner.episode.build`` does; the yellow opponents run
@@ -50,7 +50,7 @@ def scenario_server_parts(scenario, seed: int, opponents_in_server: bool = True)
     from ..runner.setup import ROLE_IDS
 
     s = _scenario(scenario)
-    setup = build(s, seed)
+    setup = build(s, seed, plant_seed)
     sim, yellow_wm, opponents, ours = setup.sim, setup.yellow_wm, setup.opponents, setup.ours
     referee = EpisodeReferee(timeout=s.timeout, kicker_offset=ours.kicker_offset, team="blue")
     referee.set_play(s.play if s.play != "auto" else "", {r: ROLE_IDS[r] for r in s.attackers})
@@ -69,21 +69,25 @@ def scenario_server_parts(scenario, seed: int, opponents_in_server: bool = True)
     return sim, controllers, referee
 
 
-def _ai_main(conn, scenario, protocol: str, sim_host: str, blue_port: int, grsim_port: int, idle_timeout: float) -> None:
-    """Body of the AI process: a TeamProcess for blue, reporting through ``conn``."""
-    from .team_process import AiConfig, TeamProcess, team_ai_factory
+def _ai_main(conn, scenario, calibration, protocol: str, sim_host: str, blue_port: int, grsim_port: int,
+             idle_timeout: float) -> None:
+    """Body of the AI process: a TeamProcess for blue (believing ``calibration``, or the nominal
+    models), reporting through ``conn``."""
+    from .team_process import AiConfig, TeamProcess, team_ai_factory, team_beliefs
 
     logging.basicConfig(level=logging.WARNING)
     cfg = AiConfig(team="blue", protocol=protocol, vision=Endpoint(LOOPBACK, 0), referee=None,
                    simulator=SimulatorPorts(sim_host, 0, blue_port, 0, grsim_port), field_name=scenario.field_name,
                    idle_timeout=idle_timeout, start_timeout=60.0, status_every=0)
     try:
-        proc = TeamProcess(cfg, team_ai_factory("blue", scenario=scenario), on_report=lambda r: conn.send(("report", r)))
+        proc = TeamProcess(cfg, team_ai_factory("blue", scenario=scenario),
+                           team_beliefs("blue", scenario=scenario, calibration=calibration),
+                           on_report=lambda r: conn.send(("report", r)))
     except Exception as exc:  # report it instead of dying silently
         conn.send(("error", f"{type(exc).__name__}: {exc}"))
         return
     try:
-        # build the AI before saying ready, so imports and compilation do not eat into the episode
+        # build (and warm up) the AI before saying ready, so imports and compilation do not eat into the episode
         proc.setup()
         conn.send(("ready", proc.vision_port))  # the server adds the port to its targets, then serves
         summary = proc.run()
@@ -96,17 +100,20 @@ def _ai_main(conn, scenario, protocol: str, sim_host: str, blue_port: int, grsim
 
 
 def run_episode_over_udp(scenario, seed: int, *, protocol: str = "simulation", lockstep: bool = True,
-                         wall_timeout: float | None = None):
-    """Run one episode of ``scenario`` with ``seed`` through ``SimServer`` and an AI process over UDP.
+                         wall_timeout: float | None = None, plant_seed: int | None = None):
+    """Run one episode of ``scenario`` with ``seed`` (on plant ``plant_seed``, default ``seed``)
+    through ``SimServer`` and an AI process over UDP; the AI believes what the embedded runner's
+    would (``runner.episode.scenario_calibration``: the nominal models, or the scenario's calibration).
 
     Returns ``sslcombo.runner.episode.EpisodeResult`` (without a recording); its ``metrics``
     also hold ``"transport"``: the server's and the AI's packet counters, and the number of steps
     the server took without the AI's answer (``lockstep_timeouts``; 0 in a reproducible run).
     """
-    from ..runner.episode import EpisodeResult
+    from ..runner.episode import EpisodeResult, scenario_calibration
 
     s = _scenario(scenario)
-    sim, controllers, referee = scenario_server_parts(s, seed)
+    sim, controllers, referee = scenario_server_parts(s, seed, plant_seed=plant_seed)
+    cal = scenario_calibration(s, int(seed) if plant_seed is None else plant_seed)
     cfg = ServerConfig(ports=SimulatorPorts(LOOPBACK, 0, 0, 0, 0), vision_targets=(), speed=math.inf,
                        lockstep=("blue",) if lockstep else (), lockstep_timeout=LOCKSTEP_TIMEOUT, status_every=0)
     ctx = multiprocessing.get_context("spawn")
@@ -114,7 +121,7 @@ def run_episode_over_udp(scenario, seed: int, *, protocol: str = "simulation", l
     ai_summary: dict = {}
     with SimServer(sim, cfg, controllers=controllers) as server:
         proc = ctx.Process(target=_ai_main, name="sslcombo-ai", daemon=True,
-                           args=(child, s, protocol, LOOPBACK, server.port("blue"), server.port("grsim"), 2.0))
+                           args=(child, s, cal, protocol, LOOPBACK, server.port("blue"), server.port("grsim"), 2.0))
         proc.start()
         child.close()
         try:

@@ -3,17 +3,19 @@
 ``VisionInput`` receives ``SSL_WrapperPacket``s (and, when configured, ``Referee`` packets),
 keeps the latest geometry and referee message, decides the side (from the referee's
 ``blue_team_on_positive_half`` when there is one) and converts detections to our frame.
-``CommandOutput`` sends our ``RobotCommand``s as ssl-simulation-protocol ``RobotControl`` (to
+``KickGate`` keeps it to one kick command per robot per vision frame. ``CommandOutput`` sends our ``RobotCommand``s as ssl-simulation-protocol ``RobotControl`` (to
 the team's port) or as grSim's legacy ``grSim_Packet``, and reads the simulator's answers.
 """
 
 from __future__ import annotations
 
 import logging
+import math
 from collections.abc import Iterable, Sequence
+from dataclasses import replace
 
 from ..errors import ConfigError
-from ..frames import RobotCommand, VisionFrame
+from ..frames import KickMode, RobotCommand, VisionFrame
 from . import convert, inbound
 from .inbound import RefereeView
 from .packets import DropCounter
@@ -93,6 +95,33 @@ class VisionInput:
     def close(self) -> None:
         for s in self.sources():
             s.close()
+
+
+class KickGate:
+    """At most one kick command per robot per vision frame on the wire.
+
+    grSim fires a legacy kick on every packet that arrives while the ball touches the kicker,
+    and an armed simulation-protocol kicker fires again once a packet re-arms it; an AI that
+    ticks more than once per frame (one tick per camera packet) would kick twice. A frame is
+    known by its capture time (the cameras of one simulator frame share it): the first command
+    of a frame that kicks robot r goes out, later ones of the same frame lose their kick (the
+    motion is kept)."""
+
+    def __init__(self) -> None:
+        self._kicked: dict[int, float] = {}  #: robot id -> capture time of the frame it was last sent a kick in
+        self.stripped = 0  #: kicks held back so far
+
+    def filter(self, commands: Iterable[RobotCommand], t_capture: float) -> list[RobotCommand]:
+        out = []
+        for c in commands:
+            if c.kick_mode is not KickMode.NONE and c.kick_speed > 0:
+                if self._kicked.get(c.robot_id, -math.inf) >= t_capture:
+                    c = replace(c, kick_speed=0.0, kick_mode=KickMode.NONE)
+                    self.stripped += 1
+                else:
+                    self._kicked[c.robot_id] = t_capture
+            out.append(c)
+        return out
 
 
 class CommandOutput:

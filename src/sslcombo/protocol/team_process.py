@@ -11,6 +11,15 @@ the commands go out. Until the first frame arrives the process sends an empty co
 twice a second, which tells a lockstep ``sslcombo sim serve`` that the team is ready (and is
 harmless elsewhere). While the referee says HALT, STOP or a timeout, every robot of ours that
 is seen gets a stop command instead.
+
+What the AI believes (``calibration.beliefs.Beliefs``: ball, redirect law, robot response,
+actuation) is built as the embedded runner builds it (``team_beliefs``, from the robot profile
+and, with ``--calibration``, from what was measured); the world model runs with the robot
+response model. The field and ball model come from the geometry packet when one arrives, also
+with a field preset (``--field``, ``--scenario``), which is then only the fallback; a measured
+ball is kept over the packet's. Before the first frame the AI is warmed up (``warm_up``) so
+that no kernel compiles during play, and ``KickGate`` lets out at most one kick command per
+robot per vision frame.
 """
 
 from __future__ import annotations
@@ -18,17 +27,22 @@ from __future__ import annotations
 import logging
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
-from ..errors import ConfigError
+from ..calibration.beliefs import Beliefs
+from ..errors import ConfigError, InputError
 from ..frames import TEAMS, RobotCommand
 from ..geometry.field import Field, load_field
+from ..kick_model import RedirectModel
 from ..world.ball_model import TwoPhaseBall, load_ball
 from . import convert
 from .ports import LOOPBACK, SIM_VISION_PORT, VISION_GROUP, Endpoint, SimulatorPorts
-from .team_io import CommandOutput, VisionInput
+from .team_io import CommandOutput, KickGate, VisionInput
+from .warm_up import warm_up
 
 log = logging.getLogger("sslcombo.protocol")
+
+DEFAULT_VISION = "realistic"  #: the vision profile whose radio delay the nominal response assumes (``sim serve``'s default)
 
 
 @dataclass(frozen=True, slots=True)
@@ -48,6 +62,7 @@ class AiConfig:
     idle_timeout: float | None = None  #: [s] wall time without vision (once it came) after which the process ends
     start_timeout: float | None = None  #: [s] wall time to wait for the first vision frame (None: for ever)
     status_every: float = 5.0  #: [s] wall time between status lines (0: never)
+    warm_up: bool = True  #: tick a throwaway AI through a synthetic play before the first frame (compiles its kernels)
 
     def __post_init__(self) -> None:
         if self.team not in TEAMS:
@@ -56,8 +71,8 @@ class AiConfig:
             raise ConfigError(f"protocol must be 'simulation' or 'grsim', got {self.protocol!r}")
 
 
-#: builds the team AI once the field is known: (field, ball) -> object with tick(world) -> output
-BrainFactory = Callable[[Field, TwoPhaseBall], object]
+#: builds the team AI once the field is known: (field, beliefs) -> object with tick(world) -> output
+BrainFactory = Callable[[Field, Beliefs], object]
 
 
 class TeamProcess:
@@ -65,12 +80,14 @@ class TeamProcess:
     ``on_report`` (if given) is called with {"t", "play", "roles"} whenever the play or the roles
     change, before the commands of that tick are sent."""
 
-    def __init__(self, config: AiConfig, brain_factory: BrainFactory, ball: TwoPhaseBall | None = None,
+    def __init__(self, config: AiConfig, brain_factory: BrainFactory, beliefs: Beliefs | None = None,
                  on_report: Callable[[dict], None] | None = None):
         self.config = config
         self.on_report = on_report
         self.brain_factory = brain_factory
-        self.ball = ball or load_ball()
+        #: what the AI believes before the geometry packet (default: the nominal ball, no response model)
+        self.beliefs = beliefs or Beliefs(load_ball(), RedirectModel(), None, None)
+        self.ball = self.beliefs.ball  #: the ball model in use
         self.input = VisionInput(config.team, config.vision, config.referee, interfaces=config.interfaces,
                                  side_mode=config.side)
         try:
@@ -78,7 +95,11 @@ class TeamProcess:
         except BaseException:
             self.input.close()
             raise
-        self.field: Field | None = load_field(config.field_name) if config.field_name else None
+        self.preset: Field | None = load_field(config.field_name) if config.field_name else None
+        self.field: Field | None = None  #: the field in use (the geometry packet's, else the preset)
+        self._geometry = None  #: the geometry packet the world model and the AI were built for
+        self.kicks = KickGate()
+        self.warmed = False
         self.world = None
         self.brain = None
         self.ticks = 0
@@ -93,29 +114,63 @@ class TeamProcess:
     def vision_port(self) -> int:
         return self.input.vision.port
 
+    def _from_geometry(self, g) -> tuple[Field, TwoPhaseBall]:
+        """The field and ball of geometry packet ``g`` (None: the preset or Division B, and our ball).
+        A measured (calibrated) ball is kept over the packet's model."""
+        base = self.beliefs.ball
+        if g is None:
+            return self.preset or load_field("div-b"), base
+        fld = convert.geometry_to_field(g, fallback=self.preset)
+        return fld, base if self.beliefs.measured_ball else convert.geometry_to_ball(g, base)
+
     def setup(self) -> None:
         """Build the world model and the AI for the field and ball of the geometry packet (if one
-        came; else the Division B field), in the frame of the side we play on. ``tick`` and ``run``
-        call it when needed; call it early to compile the AI before the first frame."""
+        came; else the field preset or Division B, and the ball we believe), in the frame of the
+        side we play on; the first time, warm the AI up (compile its kernels). ``tick`` and ``run``
+        call it when needed (again when a geometry packet changes the field or the ball); call it
+        early to compile the AI before the first frame."""
         from ..world.model import WorldModel
 
-        if self.field is None:
-            g = self.input.geometry
-            self.field = convert.geometry_to_field(g) if g is not None else load_field("div-b")
-            if g is None:
-                log.warning("no geometry packet arrived; assuming the %s field", self.field.name)
-        if self.input.geometry is not None:
-            self.ball = convert.geometry_to_ball(self.input.geometry, self.ball)
-        self.world = WorldModel(self.field, self.ball, our_team=self.config.team, attack_positive_x=True)
-        self.brain = self.brain_factory(self.field, self.ball)
+        g = self.input.geometry
+        self.field, self.ball = self._from_geometry(g)
+        self._geometry = g
+        if g is None:
+            log.warning("no geometry packet yet; assuming the %s field", self.field.name)
+        elif self.preset is not None and self.field.name != self.preset.name:
+            log.warning("the geometry packet describes the %s field, not %s: playing on the packet's",
+                        self.field.name, self.preset.name)
+        beliefs = replace(self.beliefs, ball=self.ball)
+        if self.config.warm_up and not self.warmed:
+            warm_up(self.brain_factory, beliefs, self.field, self.config.team)
+            self.warmed = True
+        self.world = WorldModel(self.field, self.ball, our_team=self.config.team, attack_positive_x=True,
+                                response=self.beliefs.response)
+        self.brain = self.brain_factory(self.field, beliefs)
         self._side = self.input.side
-        log.info("%s AI on the %s field, attacking %s x of the vision frame", self.config.team, self.field.name,
-                 "-" if self._side.flip else "+")
+        log.info("%s AI on the %s field, attacking %s x of the vision frame; ball %s", self.config.team,
+                 self.field.name, "-" if self._side.flip else "+",
+                 "measured" if self.beliefs.measured_ball else "from the geometry packet" if g is not None
+                 else "nominal")
+
+    def _geometry_changed(self) -> bool:
+        """A new geometry packet that changes the field or the ball (a bad one is logged and ignored)."""
+        g = self.input.geometry
+        if g is None or g is self._geometry:
+            return False
+        try:
+            fld, ball = self._from_geometry(g)
+        except InputError as exc:
+            log.warning("geometry packet ignored: %s", exc)
+            self._geometry = g
+            return False
+        if (fld, ball) == (self.field, self.ball):
+            self._geometry = g
+            return False
+        return True
 
     def wait_geometry(self) -> None:
-        """Wait (at most ``geometry_wait`` s) for a geometry packet when no field preset is given."""
-        if self.field is not None:
-            return
+        """Wait (at most ``geometry_wait`` s) for a geometry packet: its field and ball model are
+        taken even when a field preset is given."""
         deadline = time.monotonic() + self.config.geometry_wait
         while self.input.geometry is None and time.monotonic() < deadline:
             self.input.poll(min(0.1, max(deadline - time.monotonic(), 0.0)))
@@ -140,6 +195,9 @@ class TeamProcess:
             log.info("side changed: the world model starts afresh")
             self.setup()
             return
+        if self._geometry_changed():
+            log.info("the geometry packet changed the field or the ball: the world model starts afresh")
+            self.setup()
         for f in frames:
             self.world.update(f)
         now = max(f.t_sent for f in frames)
@@ -147,14 +205,16 @@ class TeamProcess:
         state = self.world.state(now)
         ref = self.input.referee
         if ref is not None and ref.halted:
-            commands = self._stop_all(state)
+            commands = meant = self._stop_all(state)
         else:
             out = self.brain.tick(state)
             self.last_output = out
             self._report(out)
             commands = out.commands
+            meant = getattr(out, "intended", ()) or commands  # achieved figures: what the response model expects
+        commands = self.kicks.filter(commands, max(f.t_capture for f in frames))
         self.output.send(commands, timestamp=now)
-        self.world.command_sent(commands, now)
+        self.world.command_sent(meant, now)
         self.ticks += 1
 
     def status_line(self) -> str:
@@ -200,7 +260,7 @@ class TeamProcess:
             pass
         log.info(self.status_line())
         return {"frames": self.frames, "ticks": self.ticks, "input": self.input.counter.as_dict(),
-                "replies": self.output.counter.as_dict()}
+                "replies": self.output.counter.as_dict(), "kicks_held": self.kicks.stripped}
 
     def close(self) -> None:
         self.input.close()
@@ -216,24 +276,45 @@ def print_report(report: dict) -> None:
     sys.stdout.flush()
 
 
+def _our_profile(profile_name: str, speed_limit: float | None, scenario):
+    """Our robots' profile: the scenario's (with its speed limit unless ``speed_limit`` is given), else ``profile_name``."""
+    from ..profiles import load_robot_profile
+
+    if scenario is not None:
+        profile_name, speed_limit = scenario.profile, scenario.speed_limit if speed_limit is None else speed_limit
+    return load_robot_profile(profile_name).limited(speed_limit)
+
+
+def team_beliefs(team: str, profile_name: str = "modern", speed_limit: float | None = None, scenario=None,
+                 calibration=None, dt: float = 1 / 60, vision_name: str = DEFAULT_VISION) -> Beliefs:
+    """What ``team``'s networked AI believes, as the embedded runner builds it
+    (``calibration.beliefs.our_beliefs``): the nominal ball, redirect law and robot response of
+    its profile (the radio of the scenario's vision profile, else ``vision_name``), commanded
+    every ``dt`` [s]; or, with a ``Calibration``, what it measured of the scenario's robots (all
+    of this team's robots it measured, without a scenario)."""
+    from ..calibration.beliefs import calibrated_ids, our_beliefs
+    from ..profiles import load_vision_profile
+    from ..runner.setup import ROLE_IDS
+
+    ours = _our_profile(profile_name, speed_limit, scenario)
+    vision = load_vision_profile(scenario.vision if scenario is not None else vision_name)
+    if calibration is None:
+        ids, aim = [], "spin"
+    elif scenario is not None:
+        ids, aim = [ROLE_IDS[r] for r in sorted(scenario.attackers)], scenario.redirect_aim
+    else:
+        ids, aim = calibrated_ids(calibration, team), "spin"
+    return our_beliefs(calibration, load_ball(), ours, vision, ids, aim, period=dt, team=team)
+
+
 def team_ai_factory(team: str, profile_name: str = "modern", speed_limit: float | None = None,
                     scenario=None, dt: float = 1 / 60) -> BrainFactory:
-    """A factory of ``sslcombo.stp.team.TeamAI`` for ``team`` (with a scenario's play parameters and roles)."""
+    """A factory of our ``sslcombo.stp.team.TeamAI`` for ``team`` (with a scenario's play parameters
+    and roles), built as the embedded runner builds it (``runner.setup.our_team_ai``)."""
 
-    def make(fld: Field, ball: TwoPhaseBall):
-        from ..kick_model import RedirectModel
-        from ..profiles import load_robot_profile
-        from ..stp.team import TeamAI
+    def make(fld: Field, beliefs: Beliefs):
+        from ..runner.setup import our_team_ai
 
-        kw: dict = {"team": team, "redirect": RedirectModel(), "dt": dt}
-        prof_name, limit = profile_name, speed_limit
-        if scenario is not None:
-            from ..runner.setup import ROLE_IDS, play_params
-
-            kw["params"] = play_params(scenario)
-            kw["roles"] = {r: ROLE_IDS[r] for r in scenario.attackers}
-            prof_name, limit = scenario.profile, scenario.speed_limit if limit is None else limit
-        profile = load_robot_profile(prof_name).limited(limit)
-        return TeamAI(fld, profile, ball, **kw)
+        return our_team_ai(fld, _our_profile(profile_name, speed_limit, scenario), beliefs, team, dt, scenario)
 
     return make

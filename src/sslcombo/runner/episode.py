@@ -21,26 +21,25 @@ seed (``plant_seed``). Same scenario, seed and plant seed, same episode, bit for
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
 from .. import recording
 from ..errors import ConfigError
-from ..kick_model import RedirectModel
+from ..calibration.beliefs import our_beliefs
 from ..opponents.team import OpponentTeam
 from ..profiles import load_robot_profile, load_vision_profile
 from ..scenario import Scenario, scenario_table, scenario_thetas
 from ..sim.config import RobotSpec, SimConfig
 from ..sim.engines import CONTROL_DT, PHYSICS_DT, make_engine
 from ..sim.plant import Plant, draw_plant, load_plant_profile
-from ..stp.actuation import Actuation, RobotActuation
 from ..stp.team import TeamAI
 from ..world.ball_model import load_ball
 from ..world.model import WorldModel
 from ..world.response import RobotResponse
 from .outcome import EpisodeReferee, trial_class
-from .setup import ROLE_IDS, play_params, start_poses
+from .setup import ROLE_IDS, our_team_ai, start_poses
 
 
 
@@ -82,11 +81,6 @@ class EpisodeSetup:
     plant: Plant  #: what the simulator is: hidden from both AIs, recorded in the result
 
 
-#: a calibrated share of kept spin below this is the fit's noise (0.01-0.02 on plants whose kick
-#: resets the spin, 0.6-0.7 on those that keep it: docs/calibration.md)
-SPIN_FLOOR = 0.15
-
-
 def scenario_calibration(s: Scenario, plant_seed: int):
     """The calibration our AI uses in scenario ``s`` on plant ``plant_seed`` (None: nominal models)."""
     if not s.calibration:
@@ -99,23 +93,6 @@ def scenario_calibration(s: Scenario, plant_seed: int):
     from ..calibration.file import load_calibration
 
     return load_calibration(s.calibration)
-
-
-def our_beliefs(cal, ball, ours, vision, our_ids, redirect_aim: str = "spin"):
-    """(ball, redirect law, robot response(s), actuation) of our AI: the nominal ``ball``, law and
-    response of ``ours`` with ``vision``'s radio; or, with a calibration ``cal``, what it measured
-    for the robots ``our_ids``, aiming with its settled or its spin law (``redirect_aim``). The
-    opponents keep the nominal models: our calibration is ours."""
-    if cal is None:
-        return ball, RedirectModel(), RobotResponse.of(ours, vision, period=CONTROL_DT), None
-    redirect = cal.redirect.model if redirect_aim == "settled" else cal.redirect.immediate
-    if redirect.spin_kept < SPIN_FLOOR:  # within the fit's noise on plants that reset the spin
-        redirect = replace(redirect, spin_kept=0.0)
-    response = {i: cal.response_of("blue", i).response(ours, CONTROL_DT) for i in our_ids}
-    actuation = Actuation({i: RobotActuation(cal.kicker_of("blue", i).gain, cal.kicker_of("blue", i).offset,
-                                             cal.response_of("blue", i).gain) for i in our_ids},
-                          max_kick_speed=ours.max_kick_speed, max_speed=ours.max_speed)
-    return cal.ball.model, redirect, response, actuation
 
 
 def build(s: Scenario, seed: int, plant_seed: int | None = None) -> EpisodeSetup:
@@ -137,8 +114,8 @@ def build(s: Scenario, seed: int, plant_seed: int | None = None) -> EpisodeSetup
     ours = load_robot_profile(s.profile).limited(s.speed_limit)
     theirs = load_robot_profile(s.opponent_profile)
     vision = load_vision_profile(s.vision)
-    ball, redirect, response, actuation = our_beliefs(scenario_calibration(s, plant_seed), nominal_ball, ours, vision,
-                                                      [ROLE_IDS[r] for r in sorted(s.attackers)], s.redirect_aim)
+    beliefs = our_beliefs(scenario_calibration(s, plant_seed), nominal_ball, ours, vision,
+                          [ROLE_IDS[r] for r in sorted(s.attackers)], s.redirect_aim, period=CONTROL_DT)
     # What the simulator is: a plant drawn around the same nominal figures, from fresh copies.
     nominal = [RobotSpec("blue", ROLE_IDS[r], load_robot_profile(s.profile).limited(s.speed_limit))
                for r in sorted(s.attackers)]
@@ -154,10 +131,8 @@ def build(s: Scenario, seed: int, plant_seed: int | None = None) -> EpisodeSetup
     sim.arrange(arrangement, ball=poses.ball)
     # Each team knows the response of its own robots (radio delay, drive lag, limits): the nominal
     # one, or the calibrated one; never the plant's draws.
-    blue_wm = WorldModel(fld, ball, our_team="blue", attack_positive_x=True, response=response)
-    roles = {r: ROLE_IDS[r] for r in s.attackers}
-    team = TeamAI(fld, ours, ball, team="blue", params=play_params(s), roles=roles, redirect=redirect, dt=CONTROL_DT,
-                  actuation=actuation)
+    blue_wm = WorldModel(fld, beliefs.ball, our_team="blue", attack_positive_x=True, response=beliefs.response)
+    team = our_team_ai(fld, ours, beliefs, "blue", CONTROL_DT, s)
     opponents = OpponentTeam(fld, theirs, nominal_ball, [o.kind for o in s.opponents],
                              [(p.x, p.y) for p in poses.opponents], team="yellow", world_attacks_positive_x=False,
                              dt=CONTROL_DT)

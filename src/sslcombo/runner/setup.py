@@ -1,4 +1,4 @@
-"""Start of an episode: the seeded start poses of a scenario and our team's play parameters.
+"""Start of an episode: the seeded start poses of a scenario, our team's play parameters and its AI.
 
 Our robots are blue, ids 0, 1, 2 for the roles A, B, C; the opponents are yellow, ids 0.. in
 the scenario's order. Every start position gets the scenario's Gaussian jitter (clipped at
@@ -58,6 +58,17 @@ def play_params(s: Scenario) -> PlayParams:
     extra = {k: tuple(v) if isinstance(v, list) else v for k, v in team.items()}
     return PlayParams(pass_speed=s.speeds.pass_, redirect_speed=s.speeds.redirect, shot_speed=s.speeds.shot,
                       b_control=s.b_control, play=s.play, positioning=s.positioning, **extra)
+
+
+def our_team_ai(fld: Field, ours: RobotProfile, beliefs, team: str, dt: float, s: Scenario | None = None):
+    """Our ``TeamAI`` on ``fld`` for robots of profile ``ours`` with ``beliefs``
+    (``calibration.beliefs.Beliefs``), ticking every ``dt`` [s]; with a scenario ``s``, its play
+    parameters and its roles (``ROLE_IDS``). The embedded runner and ``sslcombo ai`` both build it here."""
+    from ..stp.team import TeamAI
+
+    kw = {} if s is None else {"params": play_params(s), "roles": {r: ROLE_IDS[r] for r in s.attackers}}
+    return TeamAI(fld, ours, beliefs.ball, team=team, redirect=beliefs.redirect, dt=dt, actuation=beliefs.actuation,
+                  **kw)
 
 
 def _first_target(s: Scenario, pos: dict, fld: Field) -> np.ndarray:
