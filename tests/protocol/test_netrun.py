@@ -18,7 +18,9 @@ def test_an_episode_over_udp_is_an_episode_result_and_reproducible():
     t = a.metrics["transport"]
     assert t["server"]["lockstep_timeouts"] == 0
     assert t["server"]["dropped"] == {} and t["ai"]["input"]["dropped"] == {}
-    # one answer per vision frame (60 Hz over the episode), plus the AI's hello packets
-    assert t["ai"]["ticks"] >= 50 * a.duration
-    assert t["server"]["accepted"]["robot_control"] >= t["ai"]["ticks"] + 1
+    # one answer per vision frame (60 Hz over the episode), plus the AI's hello packets; the answer
+    # to the frame of the episode's last step may come after the server stopped counting
+    assert t["ai"]["ticks"] >= 50 * a.duration and t["ai"]["hellos"] >= 1
+    hello_and_ticks = t["ai"]["hellos"] + t["ai"]["ticks"]
+    assert hello_and_ticks - 1 <= t["server"]["accepted"]["robot_control"] <= hello_and_ticks
     assert (a.outcome, a.failure, a.duration, a.events) == (b.outcome, b.failure, b.duration, b.events)

@@ -104,6 +104,7 @@ class TeamProcess:
         self.brain = None
         self.ticks = 0
         self.frames = 0
+        self.hellos = 0  #: empty command packets sent before the first frame
         self.world_time = 0.0  #: [s] vision time of the latest tick
         self.last_output = None
         self._side = None
@@ -134,8 +135,9 @@ class TeamProcess:
         g = self.input.geometry
         self.field, self.ball = self._from_geometry(g)
         self._geometry = g
-        if g is None:
-            log.warning("no geometry packet yet; assuming the %s field", self.field.name)
+        if g is None:  # a preset is what the user said; without one, say that we guess
+            (log.info if self.preset is not None else log.warning)("no geometry packet yet; assuming the %s field",
+                                                                   self.field.name)
         elif self.preset is not None and self.field.name != self.preset.name:
             log.warning("the geometry packet describes the %s field, not %s: playing on the packet's",
                         self.field.name, self.preset.name)
@@ -236,6 +238,7 @@ class TeamProcess:
                 if t_start is None and time.monotonic() - last_hello >= 0.5:
                     self.output.send([])  # hello: a lockstep simulator starts once every team has spoken
                     last_hello = time.monotonic()
+                    self.hellos += 1
                 frames = self.input.poll(0.1)
                 self.output.read_replies()
                 if frames:
@@ -260,7 +263,7 @@ class TeamProcess:
             pass
         log.info(self.status_line())
         return {"frames": self.frames, "ticks": self.ticks, "input": self.input.counter.as_dict(),
-                "replies": self.output.counter.as_dict(), "kicks_held": self.kicks.stripped}
+                "replies": self.output.counter.as_dict(), "kicks_held": self.kicks.stripped, "hellos": self.hellos}
 
     def close(self) -> None:
         self.input.close()

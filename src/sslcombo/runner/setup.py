@@ -18,6 +18,7 @@ from ..geometry.field import Field
 from ..profiles import RobotProfile
 from ..scenario import Scenario
 from ..stp.params import PlayParams
+from ..stp.team import TeamAI
 from ..world.ball_model import TwoPhaseBall
 
 ROLE_IDS = {"A": 0, "B": 1, "C": 2}  #: our robot id of each scenario role
@@ -64,8 +65,6 @@ def our_team_ai(fld: Field, ours: RobotProfile, beliefs, team: str, dt: float, s
     """Our ``TeamAI`` on ``fld`` for robots of profile ``ours`` with ``beliefs``
     (``calibration.beliefs.Beliefs``), ticking every ``dt`` [s]; with a scenario ``s``, its play
     parameters and its roles (``ROLE_IDS``). The embedded runner and ``sslcombo ai`` both build it here."""
-    from ..stp.team import TeamAI
-
     kw = {} if s is None else {"params": play_params(s), "roles": {r: ROLE_IDS[r] for r in s.attackers}}
     return TeamAI(fld, ours, beliefs.ball, team=team, redirect=beliefs.redirect, dt=dt, actuation=beliefs.actuation,
                   **kw)
