@@ -133,3 +133,16 @@ def test_a_geometry_packet_after_setup_rebuilds_the_world_model():
         assert math.isfinite(proc.world_time)
     finally:
         proc.close()
+
+
+def test_sslcombo_ai_refuses_a_bad_calibration_file_clearly(tmp_path):
+    from click.testing import CliRunner
+
+    from sslcombo.protocol.cli import ai
+
+    args = ["--no-referee", "--vision", f"{LO}:0", "--start-timeout", "0.1", "--status-every", "0"]
+    missing = CliRunner().invoke(ai, args + ["--calibration", str(tmp_path / "none.toml")])
+    assert missing.exit_code == 1 and "none.toml does not exist" in missing.output
+    path = save_calibration(calibration(), tmp_path / "cal.toml")
+    other_team = CliRunner().invoke(ai, args + ["--team", "yellow", "--calibration", str(path)])
+    assert other_team.exit_code == 1 and "no yellow robots" in other_team.output
