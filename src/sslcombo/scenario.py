@@ -28,8 +28,12 @@ B_CONTROLS = ("perpendicular", "along-pass-line")
 PLAYS = ("auto", "shoot", "direct-pass", "123")
 OPPONENT_KINDS = ("stationary-goalie", "active-goalie", "interceptor", "stationary")
 ATTACKER_ROLES = ("A", "B", "C")
+POSITIONINGS = ("fixed", "triangle", "play", "search")  #: "play" is the old name of "triangle"
 ENGINES = ("mujoco", "rsim")  #: physics engines an episode can run on
 REDIRECT_AIMS = ("settled", "spin")  #: how a calibrated AI aims a kick on a moving ball
+#: most trials one run may ask for: a million episodes are days of CPU time on a workstation
+#: (about 0.1-0.5 s each on one core); more is a typo, refused before anything is built
+MAX_TRIALS = 1_000_000
 
 
 @dataclass(frozen=True, slots=True)
@@ -71,7 +75,9 @@ class Scenario:
     vision: str  #: vision profile name
     b_control: str  #: "perpendicular" or "along-pass-line"
     play: str  #: "auto" (the selection procedure) or a forced play
-    positioning: str  #: "fixed": robots start where given and stay; "play": the play positions B and C
+    #: "fixed": robots start where given and stay; "triangle" (alias "play"): the play positions B
+    #: and C by the paper's rules; "search": by the real-time search over the success model
+    positioning: str
     attackers: dict  #: role ("A", "B", "C") -> Placement; A holds the ball at its kicker
     opponents: tuple[OpponentSpec, ...]
     speeds: Speeds
@@ -157,7 +163,7 @@ def validate(s: Scenario) -> None:
     load_vision_profile(s.vision)
     _choice("b_control", s.b_control, B_CONTROLS)
     _choice("play", s.play, PLAYS)
-    _choice("positioning", s.positioning, ("fixed", "play"))
+    _choice("positioning", s.positioning, POSITIONINGS)
     _choice("engine", s.engine, ENGINES)
     _choice("redirect_aim", s.redirect_aim, REDIRECT_AIMS)
     if not isinstance(s.calibration, str):
@@ -171,8 +177,8 @@ def validate(s: Scenario) -> None:
     missing = [r for r in ATTACKER_ROLES if r not in s.attackers]
     if missing:
         raise ConfigError(f"scenario {s.name!r}: missing attacker roles {missing}; the plays need A, B and C")
-    if s.trials < 1:
-        raise ConfigError(f"scenario {s.name!r}: trials must be >= 1, got {s.trials!r}")
+    if not 1 <= s.trials <= MAX_TRIALS:
+        raise ConfigError(f"scenario {s.name!r}: trials must be in [1, {MAX_TRIALS}], got {s.trials!r}")
     if s.seed < 0:
         raise ConfigError(f"scenario {s.name!r}: seed must be >= 0, got {s.seed!r}")
     for o in s.opponents:

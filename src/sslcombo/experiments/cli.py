@@ -13,14 +13,14 @@ from pathlib import Path
 import click
 
 from ..errors import SslComboError
-from ..scenario import ENGINES
+from ..scenario import ENGINES, MAX_TRIALS
 from .backends import BACKENDS
 
 
 def _common(default_trials: int | None, trials_help: str):
     def deco(f):
         opts = [
-            click.option("--trials", type=click.IntRange(min=1), default=default_trials, show_default=True,
+            click.option("--trials", type=click.IntRange(min=1, max=MAX_TRIALS), default=default_trials, show_default=True,
                          help=trials_help),
             click.option("--workers", type=click.IntRange(min=1), default=None,
                          help="Parallel workers [default: all cores]."),
@@ -112,14 +112,14 @@ def reproduce(trials, workers, backend, scheduler, seed, fresh, record, progress
     Writes OUT/table1.json, OUT/table1.md and OUT/experiment-N-trajectories.png; the trials
     are journaled under OUT/runs/ (an interrupted run resumes).
     """
+    from .batch import files_written, wrote_text
     from .table1 import reproduce as run
 
     opts = _options(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine,
                     calibration)
     con = _console()
     doc = run(out, opts, console=con)
-    con.print(f"wrote {Path(out) / 'table1.json'}, {Path(out) / 'table1.md'} and "
-              f"{sum(1 for e in doc['experiments'] if e.get('trajectories'))} trajectory plot(s) in {out}/")
+    con.print(wrote_text(files_written(doc, out, "table1")), highlight=False)
     _fail_on_errors(doc)
 
 
@@ -137,7 +137,7 @@ def run(scenario_file, trials, workers, backend, scheduler, seed, fresh, record,
     plot; the trials are journaled under OUT/runs/ (an interrupted run resumes).
     """
     from ..scenario import load_scenario
-    from .batch import run_many, write_results
+    from .batch import files_written, run_many, write_results, wrote_text
     from .results import print_table
 
     s = load_scenario(scenario_file)
@@ -147,7 +147,7 @@ def run(scenario_file, trials, workers, backend, scheduler, seed, fresh, record,
     doc = write_results(sets, out, "result", workers=w, backend=b, title=f"Success rate: {s.name}")
     con = _console()
     print_table(doc, con, title=f"{s.name}")
-    con.print(f"wrote {Path(out) / 'result.json'} and {Path(out) / 'result.md'}")
+    con.print(wrote_text(files_written(doc, out, "result")), highlight=False)
     _fail_on_errors(doc)
 
 
@@ -169,7 +169,10 @@ def _study_command(name: str, default_trials: int, doc: str):
                     calibration)
         names = list(STUDIES) if name == "all" else [name]
         docs = run_studies(names, out, opts)
-        click.echo(f"wrote {', '.join(names)} to {Path(out) / 'study'}/")
+        from .batch import wrote_text
+
+        study_dir = Path(out) / "study"
+        click.echo(wrote_text(sorted(p for n in names for p in study_dir.glob(f"{n}.*"))))
         errors = sum(e.get("errors", 0) for d in docs.values() for e in d.get("experiments", ())) + \
             sum(p.get("errors", 0) for d in docs.values() for p in d.get("points", ()))
         if errors:
@@ -187,7 +190,7 @@ _study_command("all", 100, "Every study.")
 
 @study.command(name="engines")
 @_common(400, "Trials per experiment on each MuJoCo test bed (drawn plants: trial i on plant i % --plants).")
-@click.option("--rsim-trials", type=click.IntRange(min=1), default=100, show_default=True,
+@click.option("--rsim-trials", type=click.IntRange(min=1, max=MAX_TRIALS), default=100, show_default=True,
               help="Trials per experiment on rSim (slower than our simulator).")
 @click.option("--beds", default=None, metavar="LIST",
               help="Comma-separated test beds to run [default: all of: mujoco exact, mujoco varied, "
@@ -217,5 +220,56 @@ def engines_cmd(trials, workers, backend, scheduler, seed, fresh, record, progre
         doc = engines(out, opts, backend=be, rsim_trials=rsim_trials, beds=chosen)
     finally:
         be.close()
-    click.echo(f"wrote {Path(out) / 'study' / 'engines.json'} and engines.md")
+    click.echo(f"wrote {Path(out) / 'study' / 'engines.json'} and {Path(out) / 'study' / 'engines.md'}")
     _fail_on_errors(doc)
+
+
+@study.command(name="success-model")
+@click.option("--trials", type=click.IntRange(min=40), default=900, show_default=True,
+              help="Monte Carlo trials (random situations, B and C placed at random, random kick speeds).")
+@click.option("--seed", type=click.IntRange(min=0), default=1, show_default=True)
+@click.option("--workers", type=click.IntRange(min=1), default=1, show_default=True)
+@click.option("--backend", type=click.Choice(BACKENDS), default="local", show_default=True)
+@click.option("--progress/--no-progress", default=False, show_default=True)
+@click.option("--model-out", type=click.Path(dir_okay=False), default=None,
+              help="Also write the model here (e.g. src/sslcombo/data/success_model.json, the shipped one).")
+@click.option("--out", type=click.Path(file_okay=False), default="results", show_default=True,
+              help="Output directory (files go to OUT/success/).")
+@_guard
+def success_model_cmd(trials, seed, workers, backend, progress, model_out, out):
+    """Fit the success model P(success | features) of the 1-2-3 shoot and the direct pass on our trials.
+
+    Runs (or resumes) the trials into OUT/success/trials-seedS.jsonl, fits one logistic regression
+    per play on the first 75 %, scores the last 25 % (Brier score beside a constant rate) and
+    writes OUT/success/success_model.json, report.json and reliability.png.
+    """
+    from .success_data import make_model
+
+    rep = make_model(out, trials, seed, workers=workers, backend=backend, progress=progress, model_out=model_out)
+    for play, r in rep["plays"].items():
+        click.echo(f"{play}: {r['trials']} trials ({r['held_out']} held out), held-out Brier {r['brier']:.3f} "
+                   f"vs constant rate {r['brier_constant']:.3f}; success rate {100 * r['train_success_rate']:.0f} %")
+    click.echo(f"wrote {Path(out) / 'success'}/success_model.json, report.json, reliability.png")
+
+
+@study.command(name="positioning")
+@click.option("--situations", type=click.IntRange(min=2), default=60, show_default=True,
+              help="Random starting situations (each played 4 ways: 2 positionings x 2 defences).")
+@click.option("--seed", type=click.IntRange(min=0), default=2, show_default=True)
+@click.option("--workers", type=click.IntRange(min=1), default=1, show_default=True)
+@click.option("--backend", type=click.Choice(BACKENDS), default="local", show_default=True)
+@click.option("--progress/--no-progress", default=False, show_default=True)
+@click.option("--out", type=click.Path(file_okay=False), default="results", show_default=True,
+              help="Output directory (files go to OUT/study/).")
+@_guard
+def positioning_cmd(situations, seed, workers, backend, progress, out):
+    """The paper's triangle against the real-time search, from random situations, two defences."""
+    from .positioning_study import positioning_study
+
+    doc = positioning_study(out, situations, seed, workers=workers, backend=backend, progress=progress)
+    for c in doc["cells"].values():
+        click.echo(f"{c['defence']:>10} {c['positioning']:>8}: {c['count']}/{c['trials']} = {100 * c['rate']:.0f} % "
+                   f"({100 * c['ci95'][0]:.0f}-{100 * c['ci95'][1]:.0f}), xG/attempt {c['xg_per_attempt']:.2f}")
+    click.echo(f"wrote {Path(out) / 'study'}/positioning.json, .md, .png")
+    if doc["errors"]:
+        raise click.ClickException(f"{doc['errors']} trial(s) raised an error; they are retried when the command runs again")

@@ -69,10 +69,10 @@ def scenario_server_parts(scenario, seed: int, opponents_in_server: bool = True,
     return sim, controllers, referee
 
 
-def _ai_main(conn, scenario, calibration, protocol: str, sim_host: str, blue_port: int, grsim_port: int,
+def _ai_main(conn, scenario, seed: int, calibration, protocol: str, sim_host: str, blue_port: int, grsim_port: int,
              idle_timeout: float) -> None:
     """Body of the AI process: a TeamProcess for blue (believing ``calibration``, or the nominal
-    models), reporting through ``conn``."""
+    models, and drawing as the embedded runner's AI of episode ``seed``), reporting through ``conn``."""
     from .team_process import AiConfig, TeamProcess, team_ai_factory, team_beliefs
 
     logging.basicConfig(level=logging.WARNING)
@@ -80,7 +80,7 @@ def _ai_main(conn, scenario, calibration, protocol: str, sim_host: str, blue_por
                    simulator=SimulatorPorts(sim_host, 0, blue_port, 0, grsim_port), field_name=scenario.field_name,
                    idle_timeout=idle_timeout, start_timeout=60.0, status_every=0)
     try:
-        proc = TeamProcess(cfg, team_ai_factory("blue", scenario=scenario),
+        proc = TeamProcess(cfg, team_ai_factory("blue", scenario=scenario, seed=seed),
                            team_beliefs("blue", scenario=scenario, calibration=calibration),
                            on_report=lambda r: conn.send(("report", r)))
     except Exception as exc:  # report it instead of dying silently
@@ -121,7 +121,7 @@ def run_episode_over_udp(scenario, seed: int, *, protocol: str = "simulation", l
     ai_summary: dict = {}
     with SimServer(sim, cfg, controllers=controllers) as server:
         proc = ctx.Process(target=_ai_main, name="sslcombo-ai", daemon=True,
-                           args=(child, s, cal, protocol, LOOPBACK, server.port("blue"), server.port("grsim"), 2.0))
+                           args=(child, s, int(seed), cal, protocol, LOOPBACK, server.port("blue"), server.port("grsim"), 2.0))
         proc.start()
         child.close()
         try:

@@ -311,13 +311,16 @@ def team_beliefs(team: str, profile_name: str = "modern", speed_limit: float | N
 
 
 def team_ai_factory(team: str, profile_name: str = "modern", speed_limit: float | None = None,
-                    scenario=None, dt: float = 1 / 60) -> BrainFactory:
+                    scenario=None, dt: float = 1 / 60, seed: int = 0) -> BrainFactory:
     """A factory of our ``sslcombo.stp.team.TeamAI`` for ``team`` (with a scenario's play parameters
-    and roles), built as the embedded runner builds it (``runner.setup.our_team_ai``)."""
+    and roles), built as the embedded runner builds it (``runner.setup.our_team_ai``); each AI it
+    makes draws from a fresh copy of the generator the embedded runner's AI gets in an episode
+    seeded ``seed`` (``runner.setup.episode_rngs``)."""
 
     def make(fld: Field, beliefs: Beliefs):
-        from ..runner.setup import our_team_ai
+        from ..runner.setup import episode_rngs, our_team_ai
 
-        return our_team_ai(fld, _our_profile(profile_name, speed_limit, scenario), beliefs, team, dt, scenario)
+        return our_team_ai(fld, _our_profile(profile_name, speed_limit, scenario), beliefs, team, dt, scenario,
+                           rng=episode_rngs(seed)[2])
 
     return make

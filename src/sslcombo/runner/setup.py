@@ -61,13 +61,23 @@ def play_params(s: Scenario) -> PlayParams:
                       b_control=s.b_control, play=s.play, positioning=s.positioning, **extra)
 
 
-def our_team_ai(fld: Field, ours: RobotProfile, beliefs, team: str, dt: float, s: Scenario | None = None):
+def episode_rngs(seed: int) -> tuple[np.random.Generator, np.random.Generator, np.random.Generator]:
+    """(simulator, start jitter, our AI) generators of an episode seeded ``seed``; the first two as
+    with ``spawn(2)``, so earlier episodes are unchanged. ``sslcombo ai`` in a scenario episode
+    over UDP draws its AI's from the same seed."""
+    sim_rng, jitter_rng, ai_rng = np.random.default_rng(int(seed)).spawn(3)
+    return sim_rng, jitter_rng, ai_rng
+
+
+def our_team_ai(fld: Field, ours: RobotProfile, beliefs, team: str, dt: float, s: Scenario | None = None, *,
+                rng: np.random.Generator | None = None):
     """Our ``TeamAI`` on ``fld`` for robots of profile ``ours`` with ``beliefs``
-    (``calibration.beliefs.Beliefs``), ticking every ``dt`` [s]; with a scenario ``s``, its play
-    parameters and its roles (``ROLE_IDS``). The embedded runner and ``sslcombo ai`` both build it here."""
+    (``calibration.beliefs.Beliefs``), ticking every ``dt`` [s], drawing from ``rng`` (the
+    positioning search's candidates); with a scenario ``s``, its play parameters and its roles
+    (``ROLE_IDS``). The embedded runner and ``sslcombo ai`` both build it here."""
     kw = {} if s is None else {"params": play_params(s), "roles": {r: ROLE_IDS[r] for r in s.attackers}}
     return TeamAI(fld, ours, beliefs.ball, team=team, redirect=beliefs.redirect, dt=dt, actuation=beliefs.actuation,
-                  **kw)
+                  rng=rng, **kw)
 
 
 def _first_target(s: Scenario, pos: dict, fld: Field) -> np.ndarray:
