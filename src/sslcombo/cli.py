@@ -24,6 +24,7 @@ SUBCOMMANDS = {
     "ai": ("sslcombo.protocol.cli:ai", "Our AI as a standalone team process on the SSL protocols."),
     "calibrate": ("sslcombo.calibration.cli:calibrate", "Measure a test bed's ball, kickers, redirect and robots."),
     "view": ("sslcombo.viewer.cli:view", "Start the web viewer."),
+    "gym": ("sslcombo.gym.cli:gym", "Gymnasium environments: evaluate policies on them, train one."),
 }
 
 
@@ -51,16 +52,30 @@ class LazyGroup(click.Group):
             raise
         return getattr(module, attr)
 
+    def resolve_command(self, ctx, args):
+        name, cmd, rest = super().resolve_command(ctx, args)
+        ctx.meta["sslcombo.subcommand_args"] = list(rest)  # the group's callback sees whether it is --help
+        return name, cmd, rest
+
     def format_commands(self, ctx, formatter):
         rows = [(name, SUBCOMMANDS[name][1]) for name in self.list_commands(ctx)]
         with formatter.section("Commands"):
             formatter.write_dl(rows)
 
 
+#: subcommands that run compiled kernels: the first one on a fresh install compiles them, saying so
+COMPILING = ("demo-pass", "figure", "reproduce", "run", "study", "episode", "sim", "ai", "calibrate", "view")
+
+
 @click.group(cls=LazyGroup)
 @click.version_option(__version__, prog_name="sslcombo")
-def main() -> None:
+@click.pass_context
+def main(ctx) -> None:
     """sslcombo: cooperative passing and shooting for the RoboCup Small Size League."""
+    if ctx.invoked_subcommand in COMPILING and "--help" not in ctx.meta.get("sslcombo.subcommand_args", ()):
+        from .kernels import ensure_compiled
+
+        ensure_compiled()
 
 
 if __name__ == "__main__":
