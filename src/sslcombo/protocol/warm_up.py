@@ -9,8 +9,10 @@ ball lies at A's kicker, then rolls (on the ball model) from A to B, from B to C
 towards the goal, so the selection, A's pass, B's redirect, C's shot and the receivers'
 interceptions all run. Nothing of it reaches the wire or the real world model.
 
-Issue 17 provides a warm-up of the compiled kernels themselves; ``TeamProcess.setup`` calls this
-one function, so either can take its place there.
+``sslcombo.kernels.ensure_compiled`` (issue 17) fills numba's disk cache once per version of the
+kernels; this loads them into the AI's process with the configuration it will play, without a
+simulator. ``TeamProcess.setup`` calls it at one place (``kernels.warm_up`` also passes
+``tests/protocol/test_warm_up.py`` there).
 """
 
 from __future__ import annotations
@@ -74,7 +76,7 @@ def warm_up(brain_factory, beliefs, field, team: str, dt: float = 1 / 60) -> flo
     from ..world.model import WorldModel
 
     log.info("warming the AI up: compiling its kernels (a first run takes a minute or more; later runs "
-             "load them from numba's cache)")
+             "load them from the cache)")
     t0 = time.perf_counter()
     world = WorldModel(field, beliefs.ball, our_team=team, attack_positive_x=True, response=beliefs.response)
     brain = brain_factory(field, beliefs)
