@@ -34,20 +34,19 @@ import numpy as np
 from .. import recording
 from ..ai_presets import parse_ai
 from ..errors import ConfigError
-from ..kick_model import RedirectModel
+from ..calibration.beliefs import our_beliefs
 from ..opponents.team import OpponentTeam
 from ..profiles import load_robot_profile, load_vision_profile
 from ..scenario import Scenario, scenario_table, scenario_thetas
 from ..sim.config import RobotSpec, SimConfig
 from ..sim.engines import CONTROL_DT, PHYSICS_DT, make_engine
 from ..sim.plant import Plant, draw_plant, load_plant_profile
-from ..stp.actuation import Actuation, RobotActuation
 from ..stp.team import TeamAI
 from ..world.ball_model import load_ball
 from ..world.model import WorldModel
 from ..world.response import RobotResponse
 from .outcome import EpisodeReferee, PassPlan, trial_class
-from .setup import ROLE_IDS, play_params, start_poses
+from .setup import ROLE_IDS, episode_rngs, our_team_ai, play_params, start_poses
 
 
 
@@ -89,11 +88,6 @@ class EpisodeSetup:
     plant: Plant  #: what the simulator is: hidden from both AIs, recorded in the result
 
 
-#: a calibrated share of kept spin below this is the fit's noise (0.01-0.02 on plants whose kick
-#: resets the spin, 0.6-0.7 on those that keep it: docs/calibration.md)
-SPIN_FLOOR = 0.15
-
-
 def scenario_calibration(s: Scenario, plant_seed: int):
     """The calibration our AI uses in scenario ``s`` on plant ``plant_seed`` (None: nominal models)."""
     if not s.calibration:
@@ -108,23 +102,6 @@ def scenario_calibration(s: Scenario, plant_seed: int):
     return load_calibration(s.calibration)
 
 
-def our_beliefs(cal, ball, ours, vision, our_ids, redirect_aim: str = "spin"):
-    """(ball, redirect law, robot response(s), actuation) of our AI: the nominal ``ball``, law and
-    response of ``ours`` with ``vision``'s radio; or, with a calibration ``cal``, what it measured
-    for the robots ``our_ids``, aiming with its settled or its spin law (``redirect_aim``). The
-    opponents keep the nominal models: our calibration is ours."""
-    if cal is None:
-        return ball, RedirectModel(), RobotResponse.of(ours, vision, period=CONTROL_DT), None
-    redirect = cal.redirect.model if redirect_aim == "settled" else cal.redirect.immediate
-    if redirect.spin_kept < SPIN_FLOOR:  # within the fit's noise on plants that reset the spin
-        redirect = replace(redirect, spin_kept=0.0)
-    response = {i: cal.response_of("blue", i).response(ours, CONTROL_DT) for i in our_ids}
-    actuation = Actuation({i: RobotActuation(cal.kicker_of("blue", i).gain, cal.kicker_of("blue", i).offset,
-                                             cal.response_of("blue", i).gain) for i in our_ids},
-                          max_kick_speed=ours.max_kick_speed, max_speed=ours.max_speed)
-    return cal.ball.model, redirect, response, actuation
-
-
 def build(s: Scenario, seed: int, plant_seed: int | None = None, learner=None) -> EpisodeSetup:
     """The engine on its plant, both teams' world models and AIs, and the start poses.
 
@@ -134,10 +111,7 @@ def build(s: Scenario, seed: int, plant_seed: int | None = None, learner=None) -
     """
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
         raise ConfigError(f"episode seed must be an integer, got {seed!r}")
-    root = np.random.default_rng(int(seed))
-    sim_rng, jitter_rng, ai_rng = root.spawn(3)  # the first two as with spawn(2): earlier episodes unchanged
-    # ai_rng is used only by the positioning search and the adaptive selector, so episodes with neither
-    # are unchanged too
+    sim_rng, jitter_rng, ai_rng = episode_rngs(seed)
     fld = s.field
     plant_seed = int(seed) if plant_seed is None else plant_seed
     # What the AIs believe: the nominal models, as a team knows them before it measures anything;
@@ -146,8 +120,8 @@ def build(s: Scenario, seed: int, plant_seed: int | None = None, learner=None) -
     ours = load_robot_profile(s.profile).limited(s.speed_limit)
     theirs = load_robot_profile(s.opponent_profile)
     vision = load_vision_profile(s.vision)
-    ball, redirect, response, actuation = our_beliefs(scenario_calibration(s, plant_seed), nominal_ball, ours, vision,
-                                                      [ROLE_IDS[r] for r in sorted(s.attackers)], s.redirect_aim)
+    beliefs = our_beliefs(scenario_calibration(s, plant_seed), nominal_ball, ours, vision,
+                          [ROLE_IDS[r] for r in sorted(s.attackers)], s.redirect_aim, period=CONTROL_DT)
     # What the simulator is: a plant drawn around the same nominal figures, from fresh copies.
     nominal = [RobotSpec("blue", ROLE_IDS[r], load_robot_profile(s.profile).limited(s.speed_limit))
                for r in sorted(s.attackers)]
@@ -164,16 +138,14 @@ def build(s: Scenario, seed: int, plant_seed: int | None = None, learner=None) -
     # Each team knows the response of its own robots (radio delay, drive lag, limits): the nominal
     # one, or the calibrated one; never the plant's draws. The paper-2006 AI has no such model.
     if not parse_ai(s.ai).predict_response:
-        response = None
-    blue_wm = WorldModel(fld, ball, our_team="blue", attack_positive_x=True, response=response)
-    roles = {r: ROLE_IDS[r] for r in s.attackers}
-    params = play_params(s)
-    if params.selector == "adaptive" and learner is None:
+        beliefs = replace(beliefs, response=None)
+    blue_wm = WorldModel(fld, beliefs.ball, our_team="blue", attack_positive_x=True, response=beliefs.response)
+    adaptive = play_params(s).selector == "adaptive"
+    if adaptive and learner is None:
         raise ConfigError(f"scenario {s.name!r} asks for selector 'adaptive': give the episode a PlayLearner "
                           f"(sslcombo study adaptive [--adapt FILE])")
-    team = TeamAI(fld, ours, ball, team="blue", params=params, roles=roles, redirect=redirect, dt=CONTROL_DT,
-                  actuation=actuation, learner=learner if params.selector == "adaptive" else None,
-                  rng=ai_rng)
+    team = our_team_ai(fld, ours, beliefs, "blue", CONTROL_DT, s, rng=ai_rng,
+                       learner=learner if adaptive else None)
     opponents = OpponentTeam(fld, theirs, nominal_ball, [o.kind for o in s.opponents],
                              [(p.x, p.y) for p in poses.opponents], team="yellow", world_attacks_positive_x=False,
                              dt=CONTROL_DT)

@@ -1,4 +1,4 @@
-"""Start of an episode: the seeded start poses of a scenario and our team's play parameters.
+"""Start of an episode: the seeded start poses of a scenario, our team's play parameters and its AI.
 
 Our robots are blue, ids 0, 1, 2 for the roles A, B, C; the opponents are yellow, ids 0.. in
 the scenario's order. Every start position gets the scenario's Gaussian jitter (clipped at
@@ -19,6 +19,7 @@ from ..geometry.field import Field
 from ..profiles import RobotProfile
 from ..scenario import Scenario
 from ..stp.params import PlayParams
+from ..stp.team import TeamAI
 from ..world.ball_model import TwoPhaseBall
 
 ROLE_IDS = {"A": 0, "B": 1, "C": 2}  #: our robot id of each scenario role
@@ -61,6 +62,27 @@ def play_params(s: Scenario) -> PlayParams:
     extra.update({k: tuple(v) if isinstance(v, list) else v for k, v in team.items()})
     return PlayParams(pass_speed=s.speeds.pass_, redirect_speed=s.speeds.redirect, shot_speed=s.speeds.shot,
                       b_control=s.b_control, play=s.play, positioning=s.positioning, **extra)
+
+
+def episode_rngs(seed: int) -> tuple[np.random.Generator, np.random.Generator, np.random.Generator]:
+    """(simulator, start jitter, our AI) generators of an episode seeded ``seed``; the first two as
+    with ``spawn(2)``, so earlier episodes are unchanged. ``sslcombo ai`` in a scenario episode
+    over UDP draws its AI's from the same seed."""
+    sim_rng, jitter_rng, ai_rng = np.random.default_rng(int(seed)).spawn(3)
+    return sim_rng, jitter_rng, ai_rng
+
+
+def our_team_ai(fld: Field, ours: RobotProfile, beliefs, team: str, dt: float, s: Scenario | None = None, *,
+                rng: np.random.Generator | None = None, learner=None):
+    """Our ``TeamAI`` on ``fld`` for robots of profile ``ours`` with ``beliefs``
+    (``calibration.beliefs.Beliefs``), ticking every ``dt`` [s], drawing from ``rng`` (the
+    positioning search's candidates, the adaptive selector's choices), picking its plays with
+    ``learner`` (``stp.adaptive.PlayLearner``, for ``selector = "adaptive"``); with a scenario
+    ``s``, its play parameters and its roles (``ROLE_IDS``). The embedded runner and
+    ``sslcombo ai`` both build it here."""
+    kw = {} if s is None else {"params": play_params(s), "roles": {r: ROLE_IDS[r] for r in s.attackers}}
+    return TeamAI(fld, ours, beliefs.ball, team=team, redirect=beliefs.redirect, dt=dt, actuation=beliefs.actuation,
+                  rng=rng, learner=learner, **kw)
 
 
 def _first_target(s: Scenario, pos: dict, fld: Field) -> np.ndarray:
