@@ -121,14 +121,24 @@ def contact(ball: TwoPhaseBall, data: RedirectData):
     return t_c, k.rest + u * s, u * speed
 
 
-def measure(ball: TwoPhaseBall, data: RedirectData, scale: float = 0.004) -> RedirectSample:
-    """Fit one redirect's incoming and outgoing ball."""
-    t_c, p_c, v_in = contact(ball, data)
-    tr = data.outgoing
-    keep = tr.t > t_c + 0.012
-    t, xy = tr.t[keep] - t_c, tr.xy[keep]
-    if len(t) < 10:
-        raise ConfigError(f"redirect by {data.robot}: only {len(t)} detections of the outgoing ball")
+@dataclass(frozen=True, slots=True)
+class Outgoing:
+    """The ball after a kick, fitted to its detections with the two-phase ball and the spin kept."""
+
+    v_out: np.ndarray  #: [m/s] (2,) velocity just after the kick
+    spin: float  #: [1] share of the incoming rolling spin kept (``SPIN_BOUNDS``)
+    v_settled: np.ndarray  #: [m/s] (2,) velocity when the ball rolls again
+    settle_time: float  #: [s] from the kick to rolling
+    tail_angle: float  #: [rad] model-free direction of the track after the slide (nan: too short)
+    rms: float  #: [m] rms position residual
+
+
+def fit_outgoing(ball: TwoPhaseBall, t, xy, p_c, v_in, scale: float = 0.004) -> Outgoing:
+    """Fit the detections ``xy`` [m] (n, 2) at ``t`` [s] after a kick (``t`` from the contact) at about
+    ``p_c`` [m] of a ball that came in at ``v_in`` [m/s] (its rolling spin): robust least squares of
+    ``spin_positions`` over the contact point, ``v_out`` and the spin, from two spin starts."""
+    t, xy = np.asarray(t, dtype=float), np.asarray(xy, dtype=float)
+    v_in = np.asarray(v_in, dtype=float)
     j = min(len(t) - 1, 5)
     v0 = (xy[j] - xy[0]) / max(t[j] - t[0], 1e-3)
 
@@ -157,12 +167,25 @@ def measure(ball: TwoPhaseBall, data: RedirectData, scale: float = 0.004) -> Red
             axis = np.linalg.svd(centred, full_matrices=False)[2][0]
             axis = axis if axis @ d > 0 else -axis
             tail_angle = math.atan2(axis[1], axis[0])
+    err = np.linalg.norm(residuals(p).reshape(-1, 2), axis=1)
+    return Outgoing(np.array(v_out), spin, v_set, t_sl, tail_angle, float(np.sqrt(np.mean(err ** 2))))
+
+
+def measure(ball: TwoPhaseBall, data: RedirectData, scale: float = 0.004) -> RedirectSample:
+    """Fit one redirect's incoming and outgoing ball."""
+    t_c, p_c, v_in = contact(ball, data)
+    tr = data.outgoing
+    keep = tr.t > t_c + 0.012
+    t, xy = tr.t[keep] - t_c, tr.xy[keep]
+    if len(t) < 10:
+        raise ConfigError(f"redirect by {data.robot}: only {len(t)} detections of the outgoing ball")
+    o = fit_outgoing(ball, t, xy, p_c, v_in, scale)
+    v_out, spin, v_set, t_sl, tail_angle = o.v_out, o.spin, o.v_settled, o.settle_time, o.tail_angle
     x, y, th = data.pose
     n = np.array([math.cos(th), math.sin(th)])
     back = -v_in / np.linalg.norm(v_in)
-    err = np.linalg.norm(residuals(p).reshape(-1, 2), axis=1)
     return RedirectSample(data.kick, n, v_in, v_out, spin, v_set, v_set / ball.k_switch, t_sl, tail_angle,
-                          float(np.sqrt(np.mean(err ** 2))), _angle_between(back, n), _angle_between(back, v_set))
+                          o.rms, _angle_between(back, n), _angle_between(back, v_set))
 
 
 def signed_angle(a, b) -> float:

@@ -57,6 +57,7 @@ class EpisodeResult:
     recording: dict | None = None  #: ``sslcombo.recording`` document when ``record=True``
     scenario: str = ""
     seed: int = 0
+    adapt: object = None  #: ``adapt.learner.Adaptation`` after the episode's kicks (when run with ``adapt``)
 
     @property
     def success(self) -> bool:
@@ -80,6 +81,8 @@ class EpisodeSetup:
     poses: object  #: ``runner.setup.StartPoses``
     ours: object  #: our robots' nominal profile (what the AI believes)
     plant: Plant  #: what the simulator is: hidden from both AIs, recorded in the result
+    adapt: object = None  #: our AI's ``Adaptation`` (online learning), None: off
+    observer: object = None  #: its ``KickObserver``
 
 
 #: a calibrated share of kept spin below this is the fit's noise (0.01-0.02 on plants whose kick
@@ -118,7 +121,7 @@ def our_beliefs(cal, ball, ours, vision, our_ids, redirect_aim: str = "spin"):
     return cal.ball.model, redirect, response, actuation
 
 
-def build(s: Scenario, seed: int, plant_seed: int | None = None) -> EpisodeSetup:
+def build(s: Scenario, seed: int, plant_seed: int | None = None, adapt=None) -> EpisodeSetup:
     """The engine on its plant, both teams' world models and AIs, and the start poses.
 
     The plant is drawn from the scenario's plant profile with ``plant_seed`` (default: ``seed``,
@@ -139,6 +142,18 @@ def build(s: Scenario, seed: int, plant_seed: int | None = None) -> EpisodeSetup
     vision = load_vision_profile(s.vision)
     ball, redirect, response, actuation = our_beliefs(scenario_calibration(s, plant_seed), nominal_ball, ours, vision,
                                                       [ROLE_IDS[r] for r in sorted(s.attackers)], s.redirect_aim)
+    observer = None
+    if adapt is not None and adapt is not False:
+        from ..adapt.learner import Adaptation
+        from ..adapt.observer import KickObserver
+
+        if adapt is True:
+            adapt = Adaptation.from_beliefs(redirect, actuation, [ROLE_IDS[r] for r in sorted(s.attackers)])
+        redirect = adapt.redirect()
+        actuation = adapt.actuation(actuation, max_kick_speed=ours.max_kick_speed, max_speed=ours.max_speed)
+        observer = KickObserver(ball, ours.kicker_offset + ball.radius, team="blue")
+    else:
+        adapt = None
     # What the simulator is: a plant drawn around the same nominal figures, from fresh copies.
     nominal = [RobotSpec("blue", ROLE_IDS[r], load_robot_profile(s.profile).limited(s.speed_limit))
                for r in sorted(s.attackers)]
@@ -164,20 +179,24 @@ def build(s: Scenario, seed: int, plant_seed: int | None = None) -> EpisodeSetup
     yellow_wm = (WorldModel(fld, nominal_ball, our_team="yellow", attack_positive_x=False,
                             response=RobotResponse.of(theirs, vision, period=CONTROL_DT))
                  if opponents.needs_world else None)
-    return EpisodeSetup(sim, blue_wm, team, yellow_wm, opponents, poses, ours, plant)
+    return EpisodeSetup(sim, blue_wm, team, yellow_wm, opponents, poses, ours, plant, adapt, observer)
 
 
-def run_episode(scenario: Scenario, seed: int, *, record: bool = False, plant_seed: int | None = None) -> EpisodeResult:
+def run_episode(scenario: Scenario, seed: int, *, record: bool = False, plant_seed: int | None = None,
+                adapt=None) -> EpisodeResult:
     """Run one episode of ``scenario`` with ``seed``; with ``record`` also return its recording.
 
     ``plant_seed``: which plant of the scenario's plant profile the simulator runs on (default:
-    ``seed``); the drawn truths are in ``metrics["plant"]``.
+    ``seed``); the drawn truths are in ``metrics["plant"]``. ``adapt`` (see ``build``): every kick of
+    ours the world model sees updates a copy of it, returned in ``EpisodeResult.adapt`` and
+    summarised in ``metrics["adapt"]``; the AI plays the episode on the state it started with.
 
     Bad scenarios are refused before the run (``ConfigError``): the scenario parser checks the
     roles, kinds and placements; the jittered start poses and ``extra.team`` are checked here.
     """
     s = scenario
-    setup = build(s, seed, plant_seed)
+    setup = build(s, seed, plant_seed, adapt.copy() if hasattr(adapt, "copy") else adapt)  # the caller's stays
+    learner, observer, verdicts = setup.adapt, setup.observer, []
     sim, blue_wm, team, yellow_wm, opponents, ours = (setup.sim, setup.blue_wm, setup.team, setup.yellow_wm,
                                                       setup.opponents, setup.ours)
     ref = EpisodeReferee(timeout=s.timeout, kicker_offset=ours.kicker_offset, team="blue")
@@ -197,7 +216,10 @@ def run_episode(scenario: Scenario, seed: int, *, record: bool = False, plant_se
             blue_wm.update(f)
             if yellow_wm is not None:
                 yellow_wm.update(f)
-        blue = team.tick(blue_wm.state(obs.time))
+        world = blue_wm.state(obs.time)
+        blue = team.tick(world)
+        if observer is not None:
+            verdicts += [learner.observe(k) for k in observer.tick(world, blue_wm.ball_detections, blue.commands)]
         blue_wm.command_sent(blue.intended, obs.time)
         yellow = opponents.tick(yellow_wm.state(obs.time) if yellow_wm is not None else None, obs.time)
         if yellow_wm is not None:
@@ -216,6 +238,9 @@ def run_episode(scenario: Scenario, seed: int, *, record: bool = False, plant_se
         ref.observe(obs.truth, ())
         ref.time_out(float(obs.time))
     metrics = ref.summary(b_pos_at or None)
+    if observer is not None:
+        verdicts += [learner.observe(k) for k in observer.flush(blue_wm.ball_detections)]
+        metrics["adapt"] = {**learner.summary(), "kicks": verdicts, "skipped": dict(observer.skipped)}
     metrics["decisions"] = [d.to_dict() for d in team.decisions]
     metrics["plant"] = setup.plant.to_dict()
     metrics["engine"] = s.engine
@@ -224,7 +249,7 @@ def run_episode(scenario: Scenario, seed: int, *, record: bool = False, plant_se
         doc["meta"].update(outcome=ref.outcome, failure=ref.failure, play=ref.play or blue.play,
                            duration=ref.end_time)
     return EpisodeResult(ref.outcome, ref.failure, ref.play or blue.play, float(ref.end_time), tuple(ref.events),
-                         metrics, doc, s.name, int(seed))
+                         metrics, doc, s.name, int(seed), learner)
 
 
 def _remember_positions(ref: EpisodeReferee, truth, roles: dict, out: dict, contact_offset: float) -> None:

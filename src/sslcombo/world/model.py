@@ -38,6 +38,7 @@ def _finite(*vals) -> bool:
 
 
 _HISTORY = 128  #: commands kept per robot (1.28 s at 100 Hz: longer than a robot stays tracked unseen)
+_DETECTIONS = 240  #: ball detections kept (4 s at 60 Hz): what the online adaptation fits kicks to
 
 
 class WorldModel:
@@ -70,6 +71,9 @@ class WorldModel:
         self._last_frame: dict[int, tuple[int, float]] = {}  # camera -> (frame number, t_capture)
         self._t_event = 0.0
         self._commands: dict[int, deque] = {}  # our robot id -> (t_effective, forward, left, angular)
+        #: (capture time [s], x, y [m]) of each frame's most confident ball detection, our frame,
+        #: as seen (unfiltered, the kicks' tracks for ``adapt.observer``)
+        self.ball_detections: deque[tuple[float, float, float]] = deque(maxlen=_DETECTIONS)
 
     # -- notes ------------------------------------------------------------------------------------
     def _note(self, msg: str) -> None:
@@ -80,6 +84,7 @@ class WorldModel:
         self.ball.clear()
         self.robots.clear()
         self._commands.clear()
+        self.ball_detections.clear()
         self._latest = -math.inf
         self._last_frame.clear()
 
@@ -125,6 +130,8 @@ class WorldModel:
                 continue
             cands.append((float(c), sign * float(x), sign * float(y)))
         cands.sort(key=lambda z: -z[0])  # most confident first (used when (re-)acquiring)
+        if cands:
+            self.ball_detections.append((t, cands[0][1], cands[0][2]))
         self.ball.observe(t, [(x, y) for _, x, y in cands], self._note)
 
         # robots
