@@ -38,6 +38,7 @@ class RunOptions:
     plants: int | None = None  #: replaces every scenario's number of plants (0: one per trial)
     engine: str | None = None  #: replaces every scenario's engine ("mujoco", "rsim")
     calibration: str | None = None  #: replaces every scenario's calibration ("auto" or a file)
+    adapt: str | None = None  #: adaptation file: the AI learns online, trials run in order (``run_trials``)
 
 
 def on_test_bed(s: Scenario, plant: str | None = None, plants: int | None = None, engine: str | None = None,
@@ -73,13 +74,15 @@ def run_many(scenarios: list[Scenario], out: str | Path, opts: RunOptions, *, st
     if opts.seed is not None:
         scenarios = [s.with_(seed=opts.seed) for s in scenarios]
     scenarios = [on_test_bed(s, opts.plant, opts.plants, opts.engine, opts.calibration) for s in scenarios]
+    if opts.adapt is not None:  # journaled apart: each trial depends on the ones before
+        scenarios = [s.with_(name=f"{s.name}~adapt-{Path(opts.adapt).stem}") for s in scenarios]
     names = [s.name for s in scenarios]
     if len(set(names)) != len(names):
         raise ConfigError(f"scenario names must be distinct in one run, got {names}")
     be = backend or make_backend(opts.backend, opts.workers, opts.scheduler)
     try:
         sets = [run_trials(s, run_dir(out, s), trials=opts.trials, backend=be, record=opts.record, fresh=opts.fresh,
-                           progress=opts.progress, stop_after=stop_after) for s in scenarios]
+                           progress=opts.progress, stop_after=stop_after, adapt=opts.adapt) for s in scenarios]
     finally:
         if backend is None:
             be.close()

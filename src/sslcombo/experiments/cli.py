@@ -45,6 +45,10 @@ def _common(default_trials: int | None, trials_help: str):
             click.option("--calibration", default=None, metavar="FILE|auto",
                          help="What the AI believes: a calibration file (sslcombo calibrate), or 'auto' to "
                               "calibrate each plant on its own test bed first (cached) [default: nominal models]."),
+            click.option("--adapt", default=None, metavar="FILE",
+                         help="Online adaptation: every kick the AI sees updates its kicker and redirect models, "
+                              "kept per test bed in FILE (JSON; created if missing) and carried from trial to "
+                              "trial: the trials then run one after the other, in order, in one process."),
         ]
         for o in reversed(opts):
             f = o(f)
@@ -59,14 +63,14 @@ def _plant_names() -> list[str]:
 
 
 def _options(trials, workers, backend, scheduler, seed, fresh, record, progress, plant=None, plants=None,
-             engine=None, calibration=None):
+             engine=None, calibration=None, adapt=None):
     from .batch import RunOptions
 
     if scheduler and backend != "dask":
         raise click.BadParameter("--scheduler needs --backend dask", param_hint="--scheduler")
     return RunOptions(trials=trials, workers=workers, backend=backend, scheduler=scheduler, seed=seed,
                       fresh=fresh, record=record, progress=progress, plant=plant, plants=plants, engine=engine,
-                      calibration=calibration)
+                      calibration=calibration, adapt=adapt)
 
 
 def _guard(f):
@@ -106,7 +110,7 @@ def _console():
               help="Output directory.")
 @_guard
 def reproduce(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine, calibration,
-              out):
+              adapt, out):
     """Reproduce the paper's Table 1: the three experiments, side by side with the paper.
 
     Writes OUT/table1.json, OUT/table1.md and OUT/experiment-N-trajectories.png; the trials
@@ -115,7 +119,7 @@ def reproduce(trials, workers, backend, scheduler, seed, fresh, record, progress
     from .table1 import reproduce as run
 
     opts = _options(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine,
-                    calibration)
+                    calibration, adapt)
     con = _console()
     doc = run(out, opts, console=con)
     con.print(f"wrote {Path(out) / 'table1.json'}, {Path(out) / 'table1.md'} and "
@@ -130,7 +134,7 @@ def reproduce(trials, workers, backend, scheduler, seed, fresh, record, progress
               help="Output directory.")
 @_guard
 def run(scenario_file, trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine,
-        calibration, out):
+        calibration, adapt, out):
     """Run any scenario file (or a shipped scenario's name) for N trials.
 
     Writes OUT/result.json (the same format as table1.json), OUT/result.md and a trajectory
@@ -142,7 +146,7 @@ def run(scenario_file, trials, workers, backend, scheduler, seed, fresh, record,
 
     s = load_scenario(scenario_file)
     opts = _options(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine,
-                    calibration)
+                    calibration, adapt)
     sets, w, b = run_many([s], out, opts)
     doc = write_results(sets, out, "result", workers=w, backend=b, title=f"Success rate: {s.name}")
     con = _console()
@@ -162,11 +166,12 @@ def _study_command(name: str, default_trials: int, doc: str):
     @click.option("--out", type=click.Path(file_okay=False), default="results", show_default=True,
                   help="Output directory (files go to OUT/study/).")
     @_guard
-    def cmd(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine, calibration, out):
+    def cmd(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine, calibration, adapt,
+            out):
         from .studies import STUDIES, run_studies
 
         opts = _options(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine,
-                    calibration)
+                    calibration, adapt)
         names = list(STUDIES) if name == "all" else [name]
         docs = run_studies(names, out, opts)
         click.echo(f"wrote {', '.join(names)} to {Path(out) / 'study'}/")
@@ -196,7 +201,7 @@ _study_command("all", 100, "Every study.")
               help="Output directory (files go to OUT/study/).")
 @_guard
 def engines_cmd(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine,
-                calibration, rsim_trials, beds, out):
+                calibration, adapt, rsim_trials, beds, out):
     """Experiments 1-3 on MuJoCo with each plant profile and on rSim: the AI on test beds it does not know."""
     from .backends import make_backend
     from .engines_study import TEST_BEDS, engines
@@ -211,11 +216,37 @@ def engines_cmd(trials, workers, backend, scheduler, seed, fresh, record, progre
         if bad:
             raise click.BadParameter(f"unknown test beds {bad}; expected some of {list(known)}", param_hint="--beds")
         chosen = tuple(known[b] for b in names)
-    opts = _options(trials, workers, backend, scheduler, seed, fresh, record, progress, None, plants, None, calibration)
+    opts = _options(trials, workers, backend, scheduler, seed, fresh, record, progress, None, plants, None, calibration,
+                    adapt)
     be = make_backend(opts.backend, opts.workers, opts.scheduler)
     try:
         doc = engines(out, opts, backend=be, rsim_trials=rsim_trials, beds=chosen)
     finally:
         be.close()
     click.echo(f"wrote {Path(out) / 'study' / 'engines.json'} and engines.md")
+    _fail_on_errors(doc)
+
+
+@study.command(name="learning")
+@_common(200, "Consecutive episodes on each plant.")
+@click.option("--scenario", "scenario_name", default="experiment-3", show_default=True,
+              help="The scenario played (a shipped name or a file).")
+@click.option("--window", type=click.IntRange(min=1), default=25, show_default=True,
+              help="Episodes per point of the curve.")
+@click.option("--out", type=click.Path(file_okay=False), default="results", show_default=True,
+              help="Output directory (files go to OUT/study/).")
+@_guard
+def learning_cmd(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine,
+                 calibration, adapt, scenario_name, window, out):
+    """Online adaptation from the nominal models: success per window of consecutive episodes on plants the
+    AI does not know (default: 1 plant of 'varied'), against the nominal models on the same plants and seeds."""
+    from .learning import learning_curve
+
+    if adapt is not None:
+        raise click.BadParameter("the learning study keeps its own adaptation file in OUT/study/", param_hint="--adapt")
+    opts = _options(trials, workers, backend, scheduler, seed, fresh, record, progress, None, None, engine,
+                    calibration)
+    doc = learning_curve(out, opts, scenario=scenario_name, plant=plant or "varied", plants=plants or 1,
+                         episodes=trials, window=window)
+    click.echo(f"wrote {Path(out) / 'study' / 'learning.json'}, learning.md and learning.png")
     _fail_on_errors(doc)

@@ -9,7 +9,7 @@ workers, the backend, the order in which trials finish, or how often the run was
 from __future__ import annotations
 
 from collections import Counter
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from ..errors import ConfigError
@@ -80,6 +80,44 @@ def summarise(records) -> dict:
     }
 
 
+class _Sequential:
+    """The trials of an adapting run: one after the other, each on the state the one before left."""
+
+    name = "sequential"
+    workers = 1
+
+    def __init__(self, path) -> None:
+        from ..adapt import store
+
+        self.path = Path(path)
+        self.states = store.load(self.path)
+
+    def resume(self, done: dict) -> None:
+        """Go on from the states the journaled trials left (they are newer than the file's)."""
+        from ..adapt.learner import Adaptation
+
+        for i in sorted(done):
+            r = done[i]
+            if isinstance(r.get("adapt_state"), dict) and r.get("adapt_bed"):
+                self.states[r["adapt_bed"]] = Adaptation.from_dict(r["adapt_state"])
+
+    def imap_unordered(self, fn, tasks):
+        from ..adapt import store
+        from ..adapt.learner import Adaptation
+
+        for task in sorted(tasks, key=lambda t: t.index):
+            bed = store.bed_key(task.scenario.engine, task.scenario.plant, task.plant_seed)
+            state = self.states.get(bed)
+            rec = fn(replace(task, adapt=state.to_dict() if state is not None else True, bed=bed))
+            if isinstance(rec.get("adapt_state"), dict):
+                self.states[bed] = Adaptation.from_dict(rec["adapt_state"])
+                store.save(self.states, self.path)
+            yield rec
+
+    def close(self) -> None:
+        pass
+
+
 def _record_path(out_dir: Path, index: int) -> str:
     return str(out_dir / RECORDINGS_DIR / f"trial-{index:05d}.json.gz")
 
@@ -87,12 +125,16 @@ def _record_path(out_dir: Path, index: int) -> str:
 def run_trials(scenario: Scenario, out_dir: str | Path, *, trials: int | None = None,
                backend: str | Backend = "local", workers: int | None = None, scheduler: str | None = None,
                record: int = 0, fresh: bool = False, progress: bool = False, label: str | None = None,
-               stop_after: int | None = None) -> TrialSet:
+               stop_after: int | None = None, adapt: str | Path | None = None) -> TrialSet:
     """Run ``trials`` (default: the scenario's) trials of ``scenario``; journal them in ``out_dir``.
 
     ``record``: trials 0..record-1 are run with a recording, saved in ``out_dir/recordings``.
     ``fresh``: discard an existing journal. ``progress``: show a progress bar (rich).
     ``stop_after``: stop (as if interrupted) once that many new trials have finished; for tests.
+    ``adapt``: an adaptation file (``adapt.store``): the AI learns online, and the trials run one
+    after the other in this process, in index order, each on the state the one before left on its
+    test bed (the backend and workers are not used); the file is rewritten after every trial, and a
+    resumed run goes on from the state its journal's last trial left.
     A ``backend`` object is used as given (and not closed); a name makes one and closes it.
     """
     n = scenario.trials if trials is None else trials
@@ -108,14 +150,16 @@ def run_trials(scenario: Scenario, out_dir: str | Path, *, trials: int | None = 
     resumed = sum(1 for i in journal.done if i < n)
     # trials to run: those not in the journal, and the first `record` ones whose recording is
     # missing (journaled by a run without recordings): re-run only to record them (deterministic)
-    todo = [i for i in range(n) if i not in journal.done
-            or (i < record and not Path(_record_path(out_dir, i)).exists())]
+    todo = [i for i in range(n) if i not in journal.done  # (an adapting run cannot replay a trial's state)
+            or (adapt is None and i < record and not Path(_record_path(out_dir, i)).exists())]
     tasks = [TrialTask(scenario, i, trial_seed(scenario.seed, i), _record_path(out_dir, i) if i < record else None,
                        *trial_plant(scenario, i)) for i in todo]
     mismatched: list[int] = []
     errors: dict[int, dict] = {}
-    own = not hasattr(backend, "imap_unordered")
-    be = make_backend(backend, workers, scheduler) if own else backend
+    own = not hasattr(backend, "imap_unordered") and adapt is None
+    be = (make_backend(backend, workers, scheduler) if own else backend) if adapt is None else _Sequential(adapt)
+    if adapt is not None:
+        be.resume(journal.done)
     complete = True
     bar = None
     try:

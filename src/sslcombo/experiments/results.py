@@ -10,15 +10,13 @@ medians of per-trial metrics. Files are written atomically.
 
 from __future__ import annotations
 
-import json
 import math
-import os
 import statistics
 import sys
 from datetime import datetime, timezone
 from pathlib import Path
 
-from .. import __version__
+from .. import __version__, atomic
 from ..runner.outcome import FAILURE_CLASSES
 from .montecarlo import TrialSet
 from .stats import wilson
@@ -81,6 +79,11 @@ def entry(ts: TrialSet, *, root: Path | None = None) -> dict:
         "metric_medians": _medians(ts.records),
         "journal": str(journal),
     }
+    learnt = [r for r in ts.records if isinstance(r.get("metrics"), dict) and isinstance(r["metrics"].get("adapt"), dict)]
+    if learnt:  # an adapting run: what the AI had learnt after its last trial
+        last = learnt[-1]
+        e["adapt"] = {"after_trial": last["trial"], "bed": last.get("adapt_bed"),
+                      **{k: v for k, v in last["metrics"]["adapt"].items() if k not in ("kicks", "skipped")}}
     errs = [r for r in ts.records if r.get("cls") == "error"]
     if errs:
         e["error_examples"] = [{"trial": r["trial"], "error": r.get("error")} for r in errs[:10]]
@@ -98,25 +101,8 @@ def document(entries: list[dict], *, workers: int, backend: str, command: str | 
     }
 
 
-def write_atomic(path: str | Path, text: str) -> Path:
-    """Write ``text`` to ``path`` through a temporary file and a rename."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")  # created with the umask's permissions
-    try:
-        with tmp.open("w", encoding="utf-8") as fh:
-            fh.write(text)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
-    return path
-
-
-def write_json(doc: dict, path: str | Path) -> Path:
-    return write_atomic(path, json.dumps(doc, indent=2, allow_nan=False) + "\n")
+write_atomic = atomic.write_text  #: (path, text): written whole or not at all
+write_json = atomic.write_json  #: (doc, path)
 
 
 def _pct(x: float | None) -> str:

@@ -62,6 +62,9 @@ class TrialTask:
     record_path: str | None = None  #: where to save the recording, None: do not record
     plant_index: int | None = None  #: which plant of the run (``trial_plant``), None: exact or per trial
     plant_seed: int | None = None  #: its seed, None: exact (or the episode seed)
+    #: online adaptation: None (off), True (start from the AI's models) or an ``Adaptation.to_dict()``
+    adapt: object = None
+    bed: str | None = None  #: the test bed the adaptation state belongs to (``adapt.store.bed_key``)
 
 
 def _jsonable(value, depth: int = 0):
@@ -101,11 +104,19 @@ def run_trial(task: TrialTask) -> dict:
     try:
         from ..runner.episode import run_episode  # imported here: heavy (simulator, AI)
 
-        res = run_episode(task.scenario, task.seed, record=task.record_path is not None, plant_seed=task.plant_seed)
+        adapt = task.adapt
+        if isinstance(adapt, dict):
+            from ..adapt.learner import Adaptation
+
+            adapt = Adaptation.from_dict(adapt)
+        res = run_episode(task.scenario, task.seed, record=task.record_path is not None, plant_seed=task.plant_seed,
+                          adapt=adapt)
         metrics = _jsonable(res.metrics or {})
         rec.update(outcome=res.outcome, failure=res.failure, play=res.play, duration=_jsonable(res.duration),
                    cls=res.trial_class,
                    events=[_event(e) for e in tuple(res.events or ())[:MAX_EVENTS]], metrics=metrics)
+        if res.adapt is not None:  # the state after this trial: where the next one (and a resume) goes on
+            rec.update(adapt_bed=task.bed, adapt_state=res.adapt.to_dict())
         if task.record_path is not None and res.recording is not None:
             from .. import recording
 
