@@ -40,11 +40,11 @@ def drawn_values(p) -> dict:
 
 
 def test_shipped_profiles():
-    assert plant_profile_names() == ["exact", "grsim-like", "rsim-like", "varied"]
+    assert plant_profile_names() == ["exact", "grsim-like", "latency", "rsim-like", "varied"]
     assert load_plant_profile("exact").is_exact
 
 
-@pytest.mark.parametrize("name", ["varied", "grsim-like", "rsim-like"])
+@pytest.mark.parametrize("name", ["varied", "grsim-like", "rsim-like", "latency"])
 def test_drawn_truths_cover_the_stated_ranges(name):
     """Over many plant seeds each ranged quantity stays inside its range and reaches both ends
     (within 5 % of its span); fixed ones are exact; probabilities are met within 4 sigma."""

@@ -183,13 +183,15 @@ def build(s: Scenario, seed: int, plant_seed: int | None = None, adapt=None) -> 
 
 
 def run_episode(scenario: Scenario, seed: int, *, record: bool = False, plant_seed: int | None = None,
-                adapt=None) -> EpisodeResult:
+                adapt=None, probe=None) -> EpisodeResult:
     """Run one episode of ``scenario`` with ``seed``; with ``record`` also return its recording.
 
     ``plant_seed``: which plant of the scenario's plant profile the simulator runs on (default:
     ``seed``); the drawn truths are in ``metrics["plant"]``. ``adapt`` (see ``build``): every kick of
     ours the world model sees updates a copy of it, returned in ``EpisodeResult.adapt`` and
     summarised in ``metrics["adapt"]``; the AI plays the episode on the state it started with.
+    ``probe(obs, world)``: called every control step with the simulator's observation (truth
+    included) and our world state, for measurements outside the AI (``benchmarks/``).
 
     Bad scenarios are refused before the run (``ConfigError``): the scenario parser checks the
     roles, kinds and placements; the jittered start poses and ``extra.team`` are checked here.
@@ -217,6 +219,8 @@ def run_episode(scenario: Scenario, seed: int, *, record: bool = False, plant_se
             if yellow_wm is not None:
                 yellow_wm.update(f)
         world = blue_wm.state(obs.time)
+        if probe is not None:
+            probe(obs, world)
         blue = team.tick(world)
         if observer is not None:
             verdicts += [learner.observe(k) for k in observer.tick(world, blue_wm.ball_detections, blue.commands)]
