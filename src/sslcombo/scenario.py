@@ -93,6 +93,9 @@ class Scenario:
     #: which calibrated redirect law B and C aim with: "settled" (the linear law fitted to the
     #: settled ball) or "spin" (the law at the kick plus the kept spin's bent path)
     redirect_aim: str = "spin"
+    #: our world model predicts the ball through our own armed kickers between its last detection
+    #: and now (``world.own_kicks``: latency compensation); False: only what vision has shown
+    predict_kicks: bool = True
 
     @property
     def field(self) -> Field:
@@ -117,6 +120,7 @@ class Scenario:
             "trials": self.trials, "seed": self.seed, "jitter": self.jitter, "timeout": self.timeout,
             "source": self.source, "plant": self.plant, "plants": self.plants, "engine": self.engine,
             "calibration": self.calibration, "redirect_aim": self.redirect_aim,
+            **({} if self.predict_kicks else {"predict_kicks": False}),
         }
 
 
@@ -160,6 +164,8 @@ def validate(s: Scenario) -> None:
     _choice("positioning", s.positioning, ("fixed", "play"))
     _choice("engine", s.engine, ENGINES)
     _choice("redirect_aim", s.redirect_aim, REDIRECT_AIMS)
+    if not isinstance(s.predict_kicks, bool):
+        raise ConfigError(f"scenario {s.name!r}: predict_kicks must be true or false, got {s.predict_kicks!r}")
     if not isinstance(s.calibration, str):
         raise ConfigError(f"scenario {s.name!r}: calibration must be '', 'auto' or a file path, got {s.calibration!r}")
     plants = sorted(load_table("plants.toml"))
@@ -198,7 +204,8 @@ def parse(data: dict, source: str = "<dict>") -> Scenario:
     """Build and validate a Scenario from a parsed TOML table."""
     known = {"name", "description", "field", "profile", "opponent_profile", "speed_limit", "vision",
              "b_control", "play", "positioning", "robots", "opponents", "speeds", "trials", "seed",
-             "jitter", "timeout", "extra", "plant", "plants", "engine", "calibration", "redirect_aim"}
+             "jitter", "timeout", "extra", "plant", "plants", "engine", "calibration", "redirect_aim",
+             "predict_kicks"}
     unknown = set(data) - known
     if unknown:
         raise ConfigError(f"{source}: unknown keys {sorted(unknown)}; expected some of {sorted(known)}")
@@ -262,6 +269,7 @@ def parse(data: dict, source: str = "<dict>") -> Scenario:
         engine=str(data.get("engine", "mujoco")),
         calibration=str(data.get("calibration", "")),
         redirect_aim=str(data.get("redirect_aim", "spin")),
+        predict_kicks=data.get("predict_kicks", True),
     )
     validate(s)
     return s
@@ -316,6 +324,8 @@ def scenario_table(s: Scenario) -> dict:
         "extra": dict(s.extra), "plant": s.plant, "plants": s.plants, "engine": s.engine,
         "calibration": s.calibration, "redirect_aim": s.redirect_aim,
     }
+    if not s.predict_kicks:
+        t["predict_kicks"] = False
     if s.speed_limit is not None:
         t["speed_limit"] = s.speed_limit
     return t

@@ -96,6 +96,8 @@ class KickObserver:
                  if getattr(c, "team", None) == self.team and c.kick_mode is not KickMode.NONE and c.kick_speed > 0}
         b = world.ball
         out = []
+        if b.kick_predicted:  # a kick of ours vision does not show yet: wait for the one it shows
+            b = b.seen
         kicked = b.kicked_at
         if kicked is not None and (self._last_kick is None or abs(kicked - self._last_kick) > 1e-6):
             self._last_kick = kicked

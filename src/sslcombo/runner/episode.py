@@ -38,6 +38,7 @@ from ..stp.actuation import Actuation, RobotActuation
 from ..stp.team import TeamAI
 from ..world.ball_model import load_ball
 from ..world.model import WorldModel
+from ..world.own_kicks import OwnKickModel
 from ..world.response import RobotResponse
 from .outcome import EpisodeReferee, trial_class
 from .setup import ROLE_IDS, play_params, start_poses
@@ -169,7 +170,8 @@ def build(s: Scenario, seed: int, plant_seed: int | None = None, adapt=None) -> 
     sim.arrange(arrangement, ball=poses.ball)
     # Each team knows the response of its own robots (radio delay, drive lag, limits): the nominal
     # one, or the calibrated one; never the plant's draws.
-    blue_wm = WorldModel(fld, ball, our_team="blue", attack_positive_x=True, response=response)
+    blue_wm = WorldModel(fld, ball, our_team="blue", attack_positive_x=True, response=response,
+                         own_kicks=OwnKickModel(redirect, ours.kicker_offset, ours.radius) if s.predict_kicks else None)
     roles = {r: ROLE_IDS[r] for r in s.attackers}
     team = TeamAI(fld, ours, ball, team="blue", params=play_params(s), roles=roles, redirect=redirect, dt=CONTROL_DT,
                   actuation=actuation)

@@ -17,16 +17,20 @@ from __future__ import annotations
 
 import math
 from collections import deque
+from dataclasses import replace
 from collections.abc import Mapping
+
+import numpy as np
 
 from ..errors import InputError
 from ..frames import TEAMS
 from ..geometry.field import Field
 from .ball_model import TwoPhaseBall
 from .ball_tracker import BallTracker
+from .own_kicks import ArmedRobot, OwnKickModel, kick_through
 from .response import RobotResponse
 from .robot_tracker import RobotTracker
-from .state import WorldState
+from .state import BallState, WorldState
 from .tracking_config import TrackingConfig
 
 
@@ -46,7 +50,8 @@ class WorldModel:
 
     def __init__(self, field: Field, ball: TwoPhaseBall, our_team: str = "blue", attack_positive_x: bool = True,
                  config: TrackingConfig | None = None,
-                 response: RobotResponse | Mapping[int, RobotResponse] | None = None) -> None:
+                 response: RobotResponse | Mapping[int, RobotResponse] | None = None,
+                 own_kicks: OwnKickModel | None = None) -> None:
         if our_team not in TEAMS:
             raise InputError(f"our_team must be one of {TEAMS}, got {our_team!r}")
         if response is not None and not isinstance(response, RobotResponse):
@@ -58,7 +63,11 @@ class WorldModel:
             bad = [k for k, v in response.items() if not isinstance(v, RobotResponse)]
             if bad:
                 raise InputError(f"response for robot {bad[0]!r} must be a RobotResponse, got {response[bad[0]]!r}")
+        if own_kicks is not None and not isinstance(own_kicks, OwnKickModel):
+            raise InputError(f"own_kicks must be an OwnKickModel or None, got {own_kicks!r}")
         self.response = response
+        #: predict the ball through our own armed kickers between its last detection and now
+        self.own_kicks = own_kicks
         self.field = field
         self.ball_model = ball
         self.our_team = our_team
@@ -74,6 +83,7 @@ class WorldModel:
         #: (capture time [s], x, y [m]) of each frame's most confident ball detection, our frame,
         #: as seen (unfiltered, the kicks' tracks for ``adapt.observer``)
         self.ball_detections: deque[tuple[float, float, float]] = deque(maxlen=_DETECTIONS)
+        self._armed: dict[int, deque] = {}  # our robot id -> (t_effective, wanted kick speed or 0)
 
     # -- notes ------------------------------------------------------------------------------------
     def _note(self, msg: str) -> None:
@@ -84,6 +94,7 @@ class WorldModel:
         self.ball.clear()
         self.robots.clear()
         self._commands.clear()
+        self._armed.clear()
         self.ball_detections.clear()
         self._latest = -math.inf
         self._last_frame.clear()
@@ -200,6 +211,49 @@ class WorldModel:
             if q and te < q[-1][0]:
                 q.clear()  # time went backwards: start again
             q.append((te, c.forward, c.left, c.angular))  # local frame: the same on either side
+            if self.own_kicks is not None:
+                a = self._armed.setdefault(c.robot_id, deque(maxlen=_HISTORY))
+                if a and te < a[-1][0]:
+                    a.clear()
+                mode = getattr(getattr(c, "kick_mode", None), "value", "none")
+                speed = float(getattr(c, "kick_speed", 0.0))
+                a.append((te, speed if mode != "none" and _finite(speed) and speed > 0 else 0.0))
+
+    def _armed_robots(self, ours, t0: float, now: float) -> list[ArmedRobot]:
+        """Our robots whose kicker is armed at some time in [t0, now], with the last such run of commands."""
+        ok = self.own_kicks
+        out = []
+        face = ok.kicker_offset + self.ball_model.radius
+        for r in ours:
+            q = self._armed.get(r.robot_id)
+            if not q:
+                continue
+            run = None  # (from, to, wanted kick speed) of the last run of armed commands in [t0, now]
+            for k, (te, speed) in enumerate(q):
+                if te > now:
+                    break
+                end = min(q[k + 1][0] if k + 1 < len(q) else now, now)
+                if speed <= 0 or end < t0:
+                    continue
+                run = (run[0], end, speed) if run is not None and abs(run[1] - te) < 1e-9 else (te, end, speed)
+            if run is None:
+                continue
+            out.append(ArmedRobot(r.robot_id, np.asarray(r.pos, dtype=float), np.asarray(r.vel, dtype=float),
+                                  float(r.theta), float(r.omega), run[2], run[0], run[1], face, ok.half_face))
+        return out
+
+    def _through_own_kicks(self, ball: BallState, ours, now: float) -> BallState:
+        # from the last accepted detection: rejected ones (a kick not confirmed yet) move the filter on
+        t0, x, y, vx, vy = self.ball.last_accepted
+        armed = self._armed_robots(ours, t0, now)
+        if not armed:
+            return ball
+        k = kick_through(self.ball_model, self.own_kicks.redirect, (x, y), (vx, vy), self.ball.switch_speed, t0, now,
+                         armed)
+        if k is None:
+            return ball
+        return replace(ball, pos=k.pos, vel=k.vel, kicked_at=k.t, switch_speed=k.switch_speed,
+                       predicted_kick_by=k.robot_id, seen=ball)
 
     # -- output -----------------------------------------------------------------------------------
     def state(self, now: float) -> WorldState:
@@ -229,6 +283,8 @@ class WorldModel:
                 status_notes.append(f"{'ours' if key[0] else 'theirs'} {key[1]}: coasting")
         ours.sort(key=lambda r: r.robot_id)
         theirs.sort(key=lambda r: r.robot_id)
+        if self.own_kicks is not None and self.ball.last_accepted is not None and ball.status != "lost":
+            ball = self._through_own_kicks(ball, ours, now)
         events = [f"t={te:.3f} {m}" for te, m in self._events if te >= now - cfg.notes_window]
         return WorldState(time=now, field=self.field, ball=ball, ours=tuple(ours), theirs=tuple(theirs),
                           notes=tuple(events + status_notes))

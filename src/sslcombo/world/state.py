@@ -24,6 +24,14 @@ class BallState:
     switch_speed: float | None = None  #: [m/s] speed below which it rolls (from the last kick), None: unknown
     kicked_at: float | None = None  #: [s] time of the last detected kick or collision
     status: str = "tracking"  #: "tracking", "coasting", "lost" or "reset"
+    #: the state is predicted through a kick by this robot of ours that vision does not show yet
+    #: (``world.own_kicks``); None: what vision has shown, predicted to now
+    predicted_kick_by: int | None = None
+    seen: "BallState | None" = None  #: with a predicted kick: the ball without it (what vision has shown)
+
+    @property
+    def kick_predicted(self) -> bool:
+        return self.predicted_kick_by is not None
 
     @property
     def speed(self) -> float:

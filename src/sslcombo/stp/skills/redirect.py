@@ -25,7 +25,7 @@ from __future__ import annotations
 import enum
 import math
 from collections import deque
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -48,6 +48,18 @@ CONTACT_HORIZON = 30.0
 SPIN_HISTORY = 40  #: ball velocities kept (frames) to know how the ball rolled before a kick
 SPIN_BEFORE = 0.02  #: [s] the velocity before a kick is taken at least this long before it
 SPIN_MIN_SPEED = 0.3  #: [m/s] a ball slower than this before the kick kept no spin worth modelling
+#: [s] the world model's ball reached the robot at t: vision has shown what happened there once
+#: its detections are this much newer (two to three frames: a kick is detected on the second)
+SEEN_AFTER = 0.04
+
+
+def seen_past(ball, t: float | None) -> bool:
+    """Vision has shown the ball after ``t`` [s] (``SEEN_AFTER`` later, so a kick there could be
+    detected): its newest accepted detection, or a kick it detected, is that recent."""
+    if t is None:
+        return True
+    b = ball.seen if ball.kick_predicted else ball
+    return b.t_seen >= t + SEEN_AFTER or (b.kicked_at is not None and b.kicked_at >= t - SEEN_AFTER)
 
 
 class RedirectState(enum.Enum):
@@ -108,6 +120,7 @@ class Redirect:
         self.t_pass: float | None = None  #: [s] when the pass was detected
         self._heading: float | None = None  # last commanded heading [rad]
         self._closest = math.inf  # [m] closest ball-robot distance since the pass
+        self._t_left: float | None = None  # [s] when the ball (as the world model has it) first left the robot
         self._spot_contact = np.zeros(2)  # [m] ball centre at contact with B on its spot (perpendicular's M)
         self._history: deque = deque(maxlen=SPIN_HISTORY)  # (t [s], filtered ball velocity [m/s])
         self._kick_seen: float | None = None  # [s] the last kick whose kept spin was worked out
@@ -238,6 +251,10 @@ class Redirect:
         speed = ball.speed
         touched = self._closest < self.ctx.contact_offset + 0.06
         leaving = touched and speed > 0.3 and float(rel @ ball.vel) > 0
+        if leaving and self._t_left is None:
+            self._t_left = world.time
+        if leaving and not seen_past(ball, self._t_left):
+            return None, True  # past the kicker as predicted from old frames: wait for vision to show it
         if leaving and dist > self.ctx.contact_offset + p.judge_distance:
             to_t = target - np.asarray(ball.pos)
             err = abs(wrap_angle(math.atan2(ball.vel[1], ball.vel[0]) - math.atan2(to_t[1], to_t[0])))
@@ -255,8 +272,13 @@ class Redirect:
     def tick(self, world: WorldState, robot_id: int, target, *, spot=None, passer=None) -> SkillOutput:
         """One frame. ``target`` [m]: where the ball must go (goal point or robot C), every frame;
         ``spot`` [m]: B's Step-1 spot (default: where B stands at the first tick); ``passer`` [m]:
-        where the pass comes from (default: the ball), used to pre-aim before the pass."""
+        where the pass comes from (default: the ball), used to pre-aim before the pass.
+
+        A kick by this robot that the world model predicts but vision does not show yet is not
+        taken for done: the skill goes on meeting the ball as vision has shown it until it does."""
         ctx, p = self.ctx, self.params
+        if world.ball.predicted_kick_by == robot_id:
+            world = replace(world, ball=world.ball.seen)
         target = require_point("redirect target", target)
         robot = find_robot(world, robot_id)
         if robot is None:
@@ -302,8 +324,13 @@ class Redirect:
             self.state = outcome
             return SkillOutput(command(ctx, robot_id), shapes, True, outcome.value,
                                {"meeting": self.meeting, "aim": self.aim})
-        if left:  # the ball is on its way out: stand still until its direction is known
-            return SkillOutput(command(ctx, robot_id), shapes, False, self.state.value,
+        if left:  # the ball is on its way out: stand still until its direction is known ...
+            # ... with the kicker armed until vision has shown the ball after it reached the robot:
+            # the world model's ball runs on frames ``delay`` old, and a ball predicted past the
+            # kicker may not have reached it yet (at 100+ ms of latency, often)
+            arm = {} if seen_past(world.ball, self._t_left) or self.aim is None else {"kick_speed": self.aim.kick_speed,
+                                                        "kick_mode": KickMode.ON_CONTACT}
+            return SkillOutput(command(ctx, robot_id, **arm), shapes, False, self.state.value,
                                {"meeting": self.meeting, "aim": self.aim})
         if p.mode is ControlMode.PERPENDICULAR:
             k = target - self._spot_contact
