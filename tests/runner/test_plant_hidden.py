@@ -122,3 +122,17 @@ def test_the_exact_plant_is_the_nominal_models_and_episodes_record_their_plant()
     varied = run_episode(s.with_(plant="varied", timeout=0.5), 5, plant_seed=99)
     assert varied.metrics["plant"]["seed"] == 99
     assert varied.metrics["plant"] == build(s.with_(plant="varied"), 1, 99).plant.to_dict()
+
+
+def test_the_online_adaptation_holds_nothing_of_the_plant():
+    """Built to learn (``adapt=True``), the AI's adaptation state and kick observer hold no simulator
+    object and no drawn number: they start from the nominal models and only ever see vision."""
+    s = load_scenario("experiment-3").with_(plant="varied")
+    st = build(s, 11, plant_seed(s.seed, 3), adapt=True)
+    drawn = plant_numbers(st.plant) - {3.6, 0.35, 0.69, 0.2, 0.9, 0.035, 0.01, 0.05}
+    for label, root in (("adaptation", st.adapt), ("kick observer", st.observer), ("team", st.team),
+                        ("blue world model", st.blue_wm)):
+        objects, floats = walk(root)
+        assert not any(type(o).__module__.startswith("sslcombo.sim") for o in objects), label
+        assert not set(floats) & drawn, label
+    assert {0.2, 0.9} <= set(walk(st.adapt)[1])  # it does start from the nominal law
