@@ -13,6 +13,12 @@ a model can follow a kicker that changes). A kick from rest (a pass) is a pure m
 robot's gain. The share of the incoming spin that kicks keep (``spin_kept``, 0 nominal) is a
 scalar filter fed by the per-kick spin fit of redirects.
 
+**The ball.** Every kick of a ball at rest (a pass) keeps its track (``observer``); the newest
+``PASSES`` of them are fitted together with the calibration's straight-kick fit
+(``calibration.fit_ball.fit_ball``: the shared two-phase ball, robust least squares) once there
+are ``MIN_PASSES``; a fit whose residual exceeds ``BALL_RMS`` is not used. The fitted ball is what
+the AI predicts with from the next episode on (and what the kicks are fitted with).
+
 **Bounds.** An observation whose innovation is improbable under the current belief (normalised
 innovation squared above ``GATE``, the chi-square 99.9 % point of 2 degrees of freedom) is
 rejected and counted; the means are kept within the physical ranges (``kick_model``,
@@ -31,9 +37,12 @@ from dataclasses import replace
 
 import numpy as np
 
+from ..calibration.fit_ball import KickData, fit_ball
+from ..calibration.tracks import Series
 from ..errors import ConfigError
 from ..kick_model import PHYSICAL_RANGES, RedirectModel
 from ..stp.actuation import Actuation, RobotActuation
+from ..world.ball_model import TwoPhaseBall
 from .observer import KickObservation
 
 FORMAT = "sslcombo-adapt-state"
@@ -49,13 +58,16 @@ SPIN_SIGMA = 0.3  #: [1] 1-sigma of one redirect's spin fit
 SPIN_MIN_SPEED = 0.5  #: [m/s] a redirect of a ball slower than this says nothing of the spin
 SPIN_FLOOR = 0.15  #: [1] a kept spin share below this is taken as none (the fits' noise)
 LOG = 40  #: verdicts kept in the state (the newest)
+PASSES = 8  #: tracks of kicks from rest kept for the ball's fit (the newest)
+MIN_PASSES = 3  #: the ball is fitted from this many on
+BALL_RMS = 0.004  #: [m] a ball fit with a larger rms position residual is not used
 
 
 class Adaptation:
     """The kicker and redirect parameters the AI has learnt, with their uncertainty."""
 
     def __init__(self, mean, cov, robots, spin=(0.0, SPIN_PRIOR ** 2), *, drive=None, accepted=0, rejected=0,
-                 log=None) -> None:
+                 log=None, ball=None, passes=None) -> None:
         self.mean = np.array(mean, dtype=float)
         self.cov = np.array(cov, dtype=float)
         self.robots = [int(r) for r in robots]  #: robot ids of the gains, in order
@@ -70,6 +82,10 @@ class Adaptation:
         self.accepted = int(accepted)
         self.rejected = int(rejected)
         self.log = list(log or [])  #: the newest verdicts, dicts
+        #: the fitted ball {"acc_slide", "acc_roll", "k_switch", "rms", "passes"} (None: the AI's own)
+        self.ball = None if ball is None else dict(ball)
+        #: the newest tracks of kicks from rest: {"robot_id", "commanded", "t", "heading", "rest", "track"}
+        self.passes = [dict(p) for p in (passes or [])]
 
     # -- building ---------------------------------------------------------------------------------
     @classmethod
@@ -123,7 +139,31 @@ class Adaptation:
         self.cov = I_KH @ P @ I_KH.T + K @ R @ K.T  # Joseph form: stays symmetric, positive
         self._bound()
         self._observe_spin(obs)
+        if obs.track is not None:
+            self._observe_pass(obs)
         return self._verdict(obs, True, nis, "")
+
+    def _observe_pass(self, obs: KickObservation) -> None:
+        rest, track = obs.track
+        n = np.asarray(obs.heading, dtype=float)
+        self.passes = (self.passes + [{"robot_id": obs.robot_id, "commanded": float(obs.commanded), "t": float(obs.t),
+                                       "heading": math.atan2(n[1], n[0]), "rest": [float(v) for v in rest],
+                                       "track": np.asarray(track, dtype=float).round(6).tolist()}])[-PASSES:]
+        if len(self.passes) < MIN_PASSES:
+            return
+        kicks = []
+        for p in self.passes:
+            tr = np.asarray(p["track"], dtype=float).reshape(-1, 3)
+            kicks.append(KickData(("blue", p["robot_id"]), p["commanded"], np.asarray(p["rest"]),
+                                  (p["t"] - 0.03, p["t"] + 0.02), p["heading"], Series(tr[:, 0], tr[:, 1:], np.zeros(len(tr)))))
+        try:
+            fit = fit_ball(kicks)
+        except ConfigError:
+            return
+        if fit.rms <= BALL_RMS:
+            b = fit.ball
+            self.ball = {"acc_slide": b.acc_slide, "acc_roll": b.acc_roll, "k_switch": b.k_switch, "rms": fit.rms,
+                         "passes": len(kicks)}
 
     def _observe_spin(self, obs: KickObservation) -> None:
         if float(np.linalg.norm(obs.v_ball)) < SPIN_MIN_SPEED:
@@ -158,6 +198,13 @@ class Adaptation:
         return v
 
     # -- beliefs ----------------------------------------------------------------------------------
+    def ball_model(self, base: TwoPhaseBall) -> TwoPhaseBall:
+        """``base`` (the AI's ball) with the fitted friction, once there is a fit."""
+        if self.ball is None:
+            return base
+        return replace(base, name="adapted", acc_slide=self.ball["acc_slide"], acc_roll=self.ball["acc_roll"],
+                       k_switch=self.ball["k_switch"])
+
     def redirect(self) -> RedirectModel:
         """The redirect law the AI aims with (the kicker gains are in ``actuation``)."""
         spin = self.spin[0] if self.spin[0] >= SPIN_FLOOR else 0.0
@@ -181,13 +228,15 @@ class Adaptation:
                 "tangential_keep": [float(self.mean[1]), float(sd[1])],
                 "kick_gain": {str(r): [self.gain(r), float(sd[2 + i])] for i, r in enumerate(self.robots)},
                 "spin_kept": [self.spin[0], math.sqrt(self.spin[1])],
+                "ball": None if self.ball is None else dict(self.ball),
                 "accepted": self.accepted, "rejected": self.rejected}
 
     # -- persistence ------------------------------------------------------------------------------
     def to_dict(self) -> dict:
         return {"format": FORMAT, "mean": self.mean.tolist(), "cov": self.cov.tolist(), "robots": list(self.robots),
                 "spin": list(self.spin), "drive": {str(k): v for k, v in self.drive.items()},
-                "accepted": self.accepted, "rejected": self.rejected, "log": list(self.log)}
+                "accepted": self.accepted, "rejected": self.rejected, "log": list(self.log), "ball": self.ball,
+                "passes": [dict(p) for p in self.passes]}
 
     @classmethod
     def from_dict(cls, d) -> "Adaptation":
@@ -197,7 +246,7 @@ class Adaptation:
         try:
             return cls(d["mean"], d["cov"], d["robots"], d.get("spin", (0.0, SPIN_PRIOR ** 2)),
                        drive={int(k): v for k, v in d.get("drive", {}).items()}, accepted=d.get("accepted", 0),
-                       rejected=d.get("rejected", 0), log=d.get("log"))
+                       rejected=d.get("rejected", 0), log=d.get("log"), ball=d.get("ball"), passes=d.get("passes"))
         except (KeyError, TypeError, ValueError) as exc:
             if isinstance(exc, ConfigError):
                 raise

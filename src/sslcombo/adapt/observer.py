@@ -29,6 +29,9 @@ from ..frames import KickMode
 from ..world.ball_model import TwoPhaseBall
 
 WINDOW = 0.45  #: [s] of the outgoing ball fitted after a kick
+TRACK = 1.0  #: [s] of a kick from rest kept for the ball's fit (``learner``): until the next touch at most
+REST_BEFORE = (0.3, 0.03)  #: [s] a ball at rest this long before the kick ...
+REST_SPREAD = 0.01  #: [m] ... whose detections stay this close (a pass from rest)
 ARMED_BEFORE = 0.25  #: [s] a kick command this long before the kick counts (radio delay, contact)
 FACE_REACH = 0.08  #: [m] the ball within this of the robot's kicker face at the kick
 BEFORE = 0.03  #: [s] the incoming ball is the filtered one at least this long before the kick
@@ -54,6 +57,9 @@ class KickObservation:
     v_settled: np.ndarray  #: [m/s] (2,) velocity when the ball rolls again
     detections: int  #: outgoing detections fitted
     rms: float  #: [m] rms residual of the fit
+    #: a kick of a ball at rest: (rest point [m] (2,), detections (n, 3) t, x, y from before the kick
+    #: to the next touch) for the ball's fit; None for a kick of a moving ball
+    track: tuple | None = None
 
     def to_dict(self) -> dict:
         return {"robot_id": self.robot_id, "t": self.t, "commanded": self.commanded,
@@ -104,8 +110,8 @@ class KickObserver:
             if self._pending is not None:
                 out += self._finish(detections, kicked - BEFORE)
             self._pending = _Pending(float(kicked), tuple(self._steps))
-        elif self._pending is not None and detections and detections[-1][0] >= self._pending.t_kick + WINDOW:
-            out += self._finish(detections, self._pending.t_kick + WINDOW)
+        elif self._pending is not None and detections and detections[-1][0] >= self._pending.t_kick + TRACK:
+            out += self._finish(detections, self._pending.t_kick + TRACK)
         robots = {r.robot_id: (np.asarray(r.pos, dtype=float), float(r.theta), np.asarray(r.vel, dtype=float))
                   for r in world.ours}
         self._steps.append(_Step(float(world.time), np.asarray(b.pos, dtype=float), np.asarray(b.vel, dtype=float),
@@ -116,7 +122,7 @@ class KickObserver:
         """Fit the pending kick with the detections there are (the episode ended)."""
         if self._pending is None:
             return []
-        return self._finish(detections, self._pending.t_kick + WINDOW)
+        return self._finish(detections, self._pending.t_kick + TRACK)
 
     def _finish(self, detections, t_end: float) -> list[KickObservation]:
         p, self._pending = self._pending, None
@@ -151,7 +157,8 @@ class KickObserver:
             return None, "not kicked by an armed robot of ours"
         rp, th, rv = s.robots[best]
         n = np.array([math.cos(th), math.sin(th)])
-        det = np.array([d for d in detections if tk + 0.012 < d[0] <= t_end], dtype=float).reshape(-1, 3)
+        every = np.array(detections, dtype=float).reshape(-1, 3)
+        det = every[(every[:, 0] > tk + 0.012) & (every[:, 0] <= min(t_end, tk + WINDOW))]
         if len(det) < MIN_DETECTIONS:
             return None, "too few detections after the kick"
         if float(np.linalg.norm(det[-1, 1:] - det[0, 1:])) < MIN_TRAVEL:
@@ -160,4 +167,16 @@ class KickObserver:
         if not (o.rms <= MAX_RMS and np.all(np.isfinite(o.v_out))):
             return None, "the outgoing fit is poor"
         return KickObservation(best, tk, armed[best], n, vel - rv, vel, rv, o.v_out, o.spin, o.v_settled, len(det),
-                               o.rms), ""
+                               o.rms, _rest_track(every, tk, t_end)), ""
+
+
+def _rest_track(every: np.ndarray, tk: float, t_end: float):
+    """(rest point, detections) of a kick at ``tk`` of a ball that lay still before it, else None."""
+    before = every[(every[:, 0] >= tk - REST_BEFORE[0]) & (every[:, 0] <= tk - REST_BEFORE[1])]
+    if len(before) < 4:
+        return None
+    rest = before[:, 1:].mean(axis=0)
+    if float(np.max(np.linalg.norm(before[:, 1:] - rest, axis=1))) > REST_SPREAD:
+        return None
+    track = every[(every[:, 0] >= tk - REST_BEFORE[0]) & (every[:, 0] <= t_end)]
+    return rest, track

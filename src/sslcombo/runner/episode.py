@@ -151,6 +151,7 @@ def build(s: Scenario, seed: int, plant_seed: int | None = None, adapt=None) -> 
         if adapt is True:
             adapt = Adaptation.from_beliefs(redirect, actuation, [ROLE_IDS[r] for r in sorted(s.attackers)])
         redirect = adapt.redirect()
+        ball = adapt.ball_model(ball)
         actuation = adapt.actuation(actuation, max_kick_speed=ours.max_kick_speed, max_speed=ours.max_speed)
         observer = KickObserver(ball, ours.kicker_offset + ball.radius, team="blue")
     else:
