@@ -255,6 +255,8 @@ def run_episode(scenario: Scenario, seed: int, *, record: bool = False, plant_se
         doc["events"] = list(ref.events)
         doc["meta"].update(outcome=ref.outcome, failure=ref.failure, play=ref.play or blue.play,
                            duration=ref.end_time)
+        if observer is not None:  # what the AI had learnt after the episode, and its verdicts
+            doc["meta"]["adapt"] = metrics["adapt"]
     return EpisodeResult(ref.outcome, ref.failure, ref.play or blue.play, float(ref.end_time), tuple(ref.events),
                          metrics, doc, s.name, int(seed), learner)
 
