@@ -51,7 +51,11 @@ class PlayParams:
     shot_test: str = "geometric"  #: "geometric" (paper: no opponent on the line) or "ball-aware" too
     region_model: str = "bang-bang"  #: arrival-time model of the dominant region
     region_margin: float = 0.0  #: [s] the pass tests' margin (negative: the "weakened criterion" of sec. 4.3)
-    c_control: str = "perpendicular"  #: control mode of C's one-touch shot (the same in every experiment)
+    #: control mode of C's one-touch shot (the same in every experiment): meet the ball at the earliest
+    #: point C reaches along its path; the perpendicular rule's line nearly follows the incoming
+    #: path at C's turns, so a small change of the seen direction moved its meeting point far
+    #: (docs/adaptation.md, "C's one-touch")
+    c_control: str = "along-pass-line"
     c_finish: str = "one-touch"  #: C's shot: "one-touch" (a direct play at the goal) or "receive", then shoot
     min_open_angle: float = 0.06  #: [rad] a shoot line needs an open goal interval at least this wide
     #: [rad] a one-touch kick (redirect or shot) is planned only if the ball comes at the kicker
