@@ -50,6 +50,10 @@ def _common(default_trials: int | None, trials_help: str):
                               "'paper-2006+IMPROVEMENT+...' [default: the scenario's, ours]."),
             click.option("--vision", type=click.Choice(_vision_names()), default=None,
                          help="The vision profile [default: the scenario's, realistic]."),
+            click.option("--adapt", default=None, metavar="FILE",
+                         help="Online adaptation: every kick the AI sees updates its kicker and redirect models, "
+                              "kept per test bed in FILE (JSON; created if missing) and carried from trial to "
+                              "trial: the trials then run one after the other, in order, in one process."),
         ]
         for o in reversed(opts):
             f = o(f)
@@ -70,7 +74,7 @@ def _plant_names() -> list[str]:
 
 
 def _options(trials, workers, backend, scheduler, seed, fresh, record, progress, plant=None, plants=None,
-             engine=None, calibration=None, ai=None, vision=None):
+             engine=None, calibration=None, ai=None, vision=None, adapt=None):
     from ..ai_presets import parse_ai
     from .batch import RunOptions
 
@@ -83,7 +87,7 @@ def _options(trials, workers, backend, scheduler, seed, fresh, record, progress,
             raise click.BadParameter(str(exc), param_hint="--ai") from None
     return RunOptions(trials=trials, workers=workers, backend=backend, scheduler=scheduler, seed=seed,
                       fresh=fresh, record=record, progress=progress, plant=plant, plants=plants, engine=engine,
-                      calibration=calibration, ai=ai, vision=vision)
+                      calibration=calibration, ai=ai, vision=vision, adapt=adapt)
 
 
 def _guard(f):
@@ -123,7 +127,7 @@ def _console():
               help="Output directory.")
 @_guard
 def reproduce(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine, calibration,
-              ai, vision, out):
+              ai, vision, adapt, out):
     """Reproduce the paper's Table 1 twice: the paper's 2006 system and ours, beside the paper.
 
     Runs on the 'varied' plant unless --plant says otherwise; --ai runs one system only.
@@ -135,7 +139,7 @@ def reproduce(trials, workers, backend, scheduler, seed, fresh, record, progress
     from .table1 import reproduce as run
 
     opts = _options(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine,
-                    calibration, ai, vision)
+                    calibration, ai, vision, adapt)
     con = _console()
     doc = run(out, opts, console=con)
     stem = f"table1-{vision}" if vision else "table1"
@@ -150,7 +154,7 @@ def reproduce(trials, workers, backend, scheduler, seed, fresh, record, progress
               help="Output directory.")
 @_guard
 def run(scenario_file, trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine,
-        calibration, ai, vision, out):
+        calibration, ai, vision, adapt, out):
     """Run any scenario file (or a shipped scenario's name) for N trials.
 
     Writes OUT/result.json (the same format as table1.json), OUT/result.md and a trajectory
@@ -162,7 +166,7 @@ def run(scenario_file, trials, workers, backend, scheduler, seed, fresh, record,
 
     s = load_scenario(scenario_file)
     opts = _options(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine,
-                    calibration, ai, vision)
+                    calibration, ai, vision, adapt)
     sets, w, b = run_many([s], out, opts)
     doc = write_results(sets, out, "result", workers=w, backend=b, title=f"Success rate: {s.name}")
     con = _console()
@@ -183,11 +187,11 @@ def _study_command(name: str, default_trials: int, doc: str):
                   help="Output directory (files go to OUT/study/).")
     @_guard
     def cmd(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine, calibration,
-            ai, vision, out):
+            ai, vision, adapt, out):
         from .studies import STUDIES, run_studies
 
         opts = _options(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine,
-                        calibration, ai, vision)
+                        calibration, ai, vision, adapt)
         names = [n for n in STUDIES if n != "ablation"] if name == "all" else [name]  # the ablation is its own
         docs = run_studies(names, out, opts)
         from .batch import wrote_text
@@ -222,7 +226,7 @@ _study_command("all", 100, "Every study.")
               help="Output directory (files go to OUT/study/).")
 @_guard
 def engines_cmd(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine,
-                calibration, ai, vision, rsim_trials, beds, out):
+                calibration, ai, vision, adapt, rsim_trials, beds, out):
     """Experiments 1-3 on MuJoCo with each plant profile and on rSim: the AI on test beds it does not know."""
     from .backends import make_backend
     from .engines_study import TEST_BEDS, engines
@@ -238,7 +242,7 @@ def engines_cmd(trials, workers, backend, scheduler, seed, fresh, record, progre
             raise click.BadParameter(f"unknown test beds {bad}; expected some of {list(known)}", param_hint="--beds")
         chosen = tuple(known[b] for b in names)
     opts = _options(trials, workers, backend, scheduler, seed, fresh, record, progress, None, plants, None, calibration,
-                    ai, vision)
+                    ai, vision, adapt)
     be = make_backend(opts.backend, opts.workers, opts.scheduler)
     try:
         doc = engines(out, opts, backend=be, rsim_trials=rsim_trials, beds=chosen)
@@ -297,6 +301,8 @@ def positioning_cmd(situations, seed, workers, backend, progress, out):
     click.echo(f"wrote {Path(out) / 'study'}/positioning.json, .md, .png")
     if doc["errors"]:
         raise click.ClickException(f"{doc['errors']} trial(s) raised an error; they are retried when the command runs again")
+
+
 def _defence(value):
     from .situations import DEFENCES
 
@@ -367,3 +373,28 @@ def adaptive_cmd(defence, switch, period, episodes, rule, seed, adapt_file, out)
     c = doc["check"]
     click.echo(f"goal rate from episode {doc['late_start']}: {doc['late_rate']}; {c['same']} of {c['compared']} "
                f"episodes that the study also ran gave the study's outcome; curves in {Path(out) / 'study' / 'adaptive.png'}")
+
+
+@study.command(name="learning")
+@_common(200, "Consecutive episodes on each plant.")
+@click.option("--scenario", "scenario_name", default="experiment-3", show_default=True,
+              help="The scenario played (a shipped name or a file).")
+@click.option("--window", type=click.IntRange(min=1), default=25, show_default=True,
+              help="Episodes per point of the curve.")
+@click.option("--out", type=click.Path(file_okay=False), default="results", show_default=True,
+              help="Output directory (files go to OUT/study/).")
+@_guard
+def learning_cmd(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine,
+                 calibration, ai, vision, adapt, scenario_name, window, out):
+    """Online adaptation from the nominal models: success per window of consecutive episodes on plants the
+    AI does not know (default: 1 plant of 'varied'), against the nominal models on the same plants and seeds."""
+    from .learning import learning_curve
+
+    if adapt is not None:
+        raise click.BadParameter("the learning study keeps its own adaptation file in OUT/study/", param_hint="--adapt")
+    opts = _options(trials, workers, backend, scheduler, seed, fresh, record, progress, None, None, engine,
+                    calibration, ai, vision)
+    doc = learning_curve(out, opts, scenario=scenario_name, plant=plant or "varied", plants=plants or 1,
+                         episodes=trials, window=window)
+    click.echo(f"wrote {Path(out) / 'study' / 'learning.json'}, learning.md and learning.png")
+    _fail_on_errors(doc)

@@ -44,6 +44,7 @@ from ..sim.plant import Plant, draw_plant, load_plant_profile
 from ..stp.team import TeamAI
 from ..world.ball_model import load_ball
 from ..world.model import WorldModel
+from ..world.own_kicks import OwnKickModel
 from ..world.response import RobotResponse
 from .outcome import EpisodeReferee, PassPlan, trial_class
 from .setup import ROLE_IDS, episode_rngs, our_team_ai, play_params, start_poses
@@ -63,6 +64,7 @@ class EpisodeResult:
     recording: dict | None = None  #: ``sslcombo.recording`` document when ``record=True``
     scenario: str = ""
     seed: int = 0
+    adapt: object = None  #: ``adapt.learner.Adaptation`` after the episode's kicks (when run with ``adapt``)
 
     @property
     def success(self) -> bool:
@@ -86,6 +88,8 @@ class EpisodeSetup:
     poses: object  #: ``runner.setup.StartPoses``
     ours: object  #: our robots' nominal profile (what the AI believes)
     plant: Plant  #: what the simulator is: hidden from both AIs, recorded in the result
+    adapt: object = None  #: our AI's ``Adaptation`` (online learning), None: off
+    observer: object = None  #: its ``KickObserver``
 
 
 def scenario_calibration(s: Scenario, plant_seed: int):
@@ -102,7 +106,7 @@ def scenario_calibration(s: Scenario, plant_seed: int):
     return load_calibration(s.calibration)
 
 
-def build(s: Scenario, seed: int, plant_seed: int | None = None, learner=None) -> EpisodeSetup:
+def build(s: Scenario, seed: int, plant_seed: int | None = None, learner=None, adapt=None) -> EpisodeSetup:
     """The engine on its plant, both teams' world models and AIs, and the start poses.
 
     The plant is drawn from the scenario's plant profile with ``plant_seed`` (default: ``seed``,
@@ -122,6 +126,19 @@ def build(s: Scenario, seed: int, plant_seed: int | None = None, learner=None) -
     vision = load_vision_profile(s.vision)
     beliefs = our_beliefs(scenario_calibration(s, plant_seed), nominal_ball, ours, vision,
                           [ROLE_IDS[r] for r in sorted(s.attackers)], s.redirect_aim, period=CONTROL_DT)
+    observer = None
+    if adapt is not None and adapt is not False:
+        from ..adapt.learner import Adaptation
+        from ..adapt.observer import KickObserver
+
+        if adapt is True:
+            adapt = Adaptation.from_beliefs(beliefs.redirect, beliefs.actuation, [ROLE_IDS[r] for r in sorted(s.attackers)])
+        beliefs = replace(beliefs, redirect=adapt.redirect(), ball=adapt.ball_model(beliefs.ball),
+                          actuation=adapt.actuation(beliefs.actuation, max_kick_speed=ours.max_kick_speed,
+                                                    max_speed=ours.max_speed))
+        observer = KickObserver(beliefs.ball, ours.kicker_offset + beliefs.ball.radius, team="blue")
+    else:
+        adapt = None
     # What the simulator is: a plant drawn around the same nominal figures, from fresh copies.
     nominal = [RobotSpec("blue", ROLE_IDS[r], load_robot_profile(s.profile).limited(s.speed_limit))
                for r in sorted(s.attackers)]
@@ -139,7 +156,9 @@ def build(s: Scenario, seed: int, plant_seed: int | None = None, learner=None) -
     # one, or the calibrated one; never the plant's draws. The paper-2006 AI has no such model.
     if not parse_ai(s.ai).predict_response:
         beliefs = replace(beliefs, response=None)
-    blue_wm = WorldModel(fld, beliefs.ball, our_team="blue", attack_positive_x=True, response=beliefs.response)
+    blue_wm = WorldModel(fld, beliefs.ball, our_team="blue", attack_positive_x=True, response=beliefs.response,
+                         own_kicks=(OwnKickModel(beliefs.redirect, ours.kicker_offset, ours.radius)
+                                    if s.predict_kicks else None))
     adaptive = play_params(s).selector == "adaptive"
     if adaptive and learner is None:
         raise ConfigError(f"scenario {s.name!r} asks for selector 'adaptive': give the episode a PlayLearner "
@@ -152,21 +171,27 @@ def build(s: Scenario, seed: int, plant_seed: int | None = None, learner=None) -
     yellow_wm = (WorldModel(fld, nominal_ball, our_team="yellow", attack_positive_x=False,
                             response=RobotResponse.of(theirs, vision, period=CONTROL_DT))
                  if opponents.needs_world else None)
-    return EpisodeSetup(sim, blue_wm, team, yellow_wm, opponents, poses, ours, plant)
+    return EpisodeSetup(sim, blue_wm, team, yellow_wm, opponents, poses, ours, plant, adapt, observer)
 
 
 def run_episode(scenario: Scenario, seed: int, *, record: bool = False, plant_seed: int | None = None,
-                learner=None) -> EpisodeResult:
+                learner=None, adapt=None, probe=None) -> EpisodeResult:
     """Run one episode of ``scenario`` with ``seed``; with ``record`` also return its recording.
 
     ``plant_seed``: which plant of the scenario's plant profile the simulator runs on (default:
-    ``seed``); the drawn truths are in ``metrics["plant"]``.
+    ``seed``); the drawn truths are in ``metrics["plant"]``. ``adapt`` (see ``build``): every kick of
+    ours the world model sees updates a copy of it, returned in ``EpisodeResult.adapt`` and
+    summarised in ``metrics["adapt"]``; the AI plays the episode on the state it started with.
+    ``probe(obs, world)``: called every control step with the simulator's observation (truth
+    included) and our world state, for measurements outside the AI (``benchmarks/``).
 
     Bad scenarios are refused before the run (``ConfigError``): the scenario parser checks the
     roles, kinds and placements; the jittered start poses and ``extra.team`` are checked here.
     """
     s = scenario
-    setup = build(s, seed, plant_seed, learner)
+    setup = build(s, seed, plant_seed, learner,
+                  adapt.copy() if hasattr(adapt, "copy") else adapt)  # the caller's stays
+    adaptation, observer, verdicts = setup.adapt, setup.observer, []
     sim, blue_wm, team, yellow_wm, opponents, ours = (setup.sim, setup.blue_wm, setup.team, setup.yellow_wm,
                                                       setup.opponents, setup.ours)
     ref = EpisodeReferee(timeout=s.timeout, kicker_offset=ours.kicker_offset, team="blue",
@@ -187,7 +212,12 @@ def run_episode(scenario: Scenario, seed: int, *, record: bool = False, plant_se
             blue_wm.update(f)
             if yellow_wm is not None:
                 yellow_wm.update(f)
-        blue = team.tick(blue_wm.state(obs.time))
+        world = blue_wm.state(obs.time)
+        if probe is not None:
+            probe(obs, world)
+        blue = team.tick(world)
+        if observer is not None:
+            verdicts += [adaptation.observe(k) for k in observer.tick(world, blue_wm.ball_detections, blue.commands)]
         blue_wm.command_sent(blue.intended, obs.time)
         yellow = opponents.tick(yellow_wm.state(obs.time) if yellow_wm is not None else None, obs.time)
         if yellow_wm is not None:
@@ -207,6 +237,9 @@ def run_episode(scenario: Scenario, seed: int, *, record: bool = False, plant_se
         ref.observe(obs.truth, ())
         ref.time_out(float(obs.time))
     metrics = ref.summary(b_pos_at or None)
+    if observer is not None:
+        verdicts += [adaptation.observe(k) for k in observer.flush(blue_wm.ball_detections)]
+        metrics["adapt"] = {**adaptation.summary(), "kicks": verdicts, "skipped": dict(observer.skipped)}
     metrics["decisions"] = [d.to_dict() for d in team.decisions]
     metrics["plant"] = setup.plant.to_dict()
     metrics["engine"] = s.engine
@@ -221,8 +254,10 @@ def run_episode(scenario: Scenario, seed: int, *, record: bool = False, plant_se
                            duration=ref.end_time)
         if "adaptive" in metrics:
             doc["meta"]["adaptive"] = metrics["adaptive"]
+        if observer is not None:  # what the AI had learnt after the episode, and its verdicts
+            doc["meta"]["adapt"] = metrics["adapt"]
     return EpisodeResult(ref.outcome, ref.failure, ref.play or blue.play, float(ref.end_time), tuple(ref.events),
-                         metrics, doc, s.name, int(seed))
+                         metrics, doc, s.name, int(seed), adaptation)
 
 
 def _remember_positions(ref: EpisodeReferee, truth, roles: dict, out: dict, contact_offset: float) -> None:
