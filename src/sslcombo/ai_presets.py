@@ -3,7 +3,7 @@ any of our improvements switched on one by one (``paper-2006+redirect-compensati
 
 A scenario names it (``ai = "paper-2006"``), the command line overrides it (``--ai``). An AI is
 a set of play parameters (``stp.params.PlayParams``) plus whether the world model predicts our
-robots through their response model. ``paper-2006`` is built from the paper's text and nothing
+robots through their response model and through its own kicks. ``paper-2006`` is built from the paper's text and nothing
 else; each of its settings says which sentence it comes from, and where the text leaves a choice
 open, the plainest one is made (docs/experiments.md, "The paper's system"). No setting was
 chosen by looking at a Table 1 outcome.
@@ -19,7 +19,10 @@ The improvements (``IMPROVEMENTS``), each one of ours that ``paper-2006`` lacks:
 - ``ball-aware-pass-test``: the selection's pass test asks whether an opponent reaches the
   ball's path before the ball, instead of the literal dominant-region test;
 - ``bang-bang-arrival``: the dominant region's arrival model is our bang-bang one, instead of
-  the paper's Eq. 2.
+  the paper's Eq. 2;
+- ``own-kick-prediction``: the world model predicts the ball through our own armed kickers
+  before vision shows the kick (``world.own_kicks``, latency compensation), instead of knowing
+  only what vision has shown (the paper's B "measures the ball with vision").
 
 Calibration (``calibration = "auto"``) is the scenario's own setting, not part of an AI: the
 ablation switches it on as one more row. C's finish is the one-touch shot in both AIs (the
@@ -52,23 +55,25 @@ PAPER_2006 = {
     "c_finish": "one-touch",
 }
 
-#: improvement -> (play parameters it sets, predicts our robots' response)
+#: improvement -> (play parameters it sets, the world-model prediction it switches on or None)
 IMPROVEMENTS = {
     "redirect-compensation": ({"kick_aim": "redirect-model"}, None),
-    "response-model": ({}, True),
+    "response-model": ({}, "predict_response"),
     "meeting-search": ({"meeting_rule": "search"}, None),
     "ball-aware-pass-test": ({"pass_test": "ball-aware"}, None),
     "bang-bang-arrival": ({"region_model": "bang-bang"}, None),
+    "own-kick-prediction": ({}, "predict_kicks"),
 }
 
 
 @dataclass(frozen=True, slots=True)
 class AiSystem:
-    """One AI: its name, the play parameters it sets, and whether it predicts our robots' response."""
+    """One AI: its name, the play parameters it sets, and what its world model predicts."""
 
     name: str
     params: dict = field(default_factory=dict)  #: PlayParams fields it sets (the rest: defaults)
     predict_response: bool = True  #: the world model predicts our robots through their response model
+    predict_kicks: bool = True  #: the world model predicts the ball through our own armed kickers
 
 
 def parse_ai(name: str) -> AiSystem:
@@ -81,13 +86,14 @@ def parse_ai(name: str) -> AiSystem:
     if base != "paper-2006":
         raise ConfigError(f"unknown ai {name!r}; expected 'ours', 'paper-2006' or 'paper-2006+IMPROVEMENT+...' "
                           f"with improvements from {list(IMPROVEMENTS)}")
-    params, predict = dict(PAPER_2006), False
+    params, predicts = dict(PAPER_2006), {"predict_response": False, "predict_kicks": False}
     for imp in extra:
         if imp not in IMPROVEMENTS:
             raise ConfigError(f"ai {name!r}: unknown improvement {imp!r}; expected some of {list(IMPROVEMENTS)}")
         more, resp = IMPROVEMENTS[imp]
         params.update(more)
-        predict = predict or bool(resp)
+        if resp is not None:
+            predicts[resp] = True
     if len(set(extra)) != len(extra):
         raise ConfigError(f"ai {name!r} names an improvement twice")
-    return AiSystem(name, params, predict)
+    return AiSystem(name, params, **predicts)

@@ -44,13 +44,15 @@ def test_the_preset_sets_the_papers_play_parameters():
     ours = play_params(load_scenario("experiment-1"))
     assert (ours.kick_aim, ours.meeting_rule, ours.pass_test) == ("redirect-model", "search", "ball-aware")
     assert not parse_ai("paper-2006").predict_response and parse_ai("ours").predict_response
+    assert not parse_ai("paper-2006").predict_kicks and parse_ai("ours").predict_kicks
 
 
 def test_improvements_switch_one_setting_each():
     for imp, (params, resp) in IMPROVEMENTS.items():
         a = parse_ai(f"paper-2006+{imp}")
         changed = {k for k in PAPER_2006 if a.params[k] != PAPER_2006[k]}
-        assert changed == set(params) and a.predict_response == bool(resp)
+        assert changed == set(params)
+        assert (a.predict_response, a.predict_kicks) == (resp == "predict_response", resp == "predict_kicks")
 
 
 @pytest.mark.parametrize("bad", ["paper-2007", "ours+response-model", "paper-2006+wings", "",

@@ -158,7 +158,7 @@ def build(s: Scenario, seed: int, plant_seed: int | None = None, learner=None, a
         beliefs = replace(beliefs, response=None)
     blue_wm = WorldModel(fld, beliefs.ball, our_team="blue", attack_positive_x=True, response=beliefs.response,
                          own_kicks=(OwnKickModel(beliefs.redirect, ours.kicker_offset, ours.radius)
-                                    if s.predict_kicks else None))
+                                    if s.predict_kicks and parse_ai(s.ai).predict_kicks else None))
     adaptive = play_params(s).selector == "adaptive"
     if adaptive and learner is None:
         raise ConfigError(f"scenario {s.name!r} asks for selector 'adaptive': give the episode a PlayLearner "
