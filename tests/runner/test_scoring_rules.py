@@ -10,12 +10,12 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 
 import numpy as np
 import pytest
 
 from sslcombo.experiments.results import pass_criteria
+from sslcombo.sim.observation import RobotTruth, SimEvent, TruthState
 from sslcombo.runner.outcome import (BALL_RADIUS, FAILURE_CLASSES, HELD_REACH, ON_TARGET, ON_TIME, EpisodeReferee,
                                      PassPlan, Stage)
 
@@ -23,28 +23,9 @@ KO = 0.08  #: [m] kicker offset of the constructed robots
 ROLES = {"A": 0, "B": 1, "C": 2}
 
 
-@dataclass
-class Robot:
-    pos: np.ndarray
-    theta: float
-    vel: np.ndarray = field(default_factory=lambda: np.zeros(2))
-
-
-@dataclass
-class Truth:
-    time: float
-    ball_pos: np.ndarray
-    ball_vel: np.ndarray
-    robots: dict = field(default_factory=dict)
-
-
-@dataclass
-class Ev:
-    t: float
-    kind: str
-    team: str | None
-    robot_id: int | None
-    detail: dict = field(default_factory=dict)
+def Robot(pos, theta):
+    """A still robot of the constructed episodes."""
+    return RobotTruth(np.asarray(pos, dtype=float), theta, np.zeros(2), 0.0)
 
 
 def referee(play="123") -> EpisodeReferee:
@@ -54,19 +35,19 @@ def referee(play="123") -> EpisodeReferee:
 
 
 def step(ref, t, ball=(0.5, 0.0), vel=(2.0, 0.0), events=(), robots=None) -> bool:
-    return ref.observe(Truth(t, np.array(ball, dtype=float), np.array(vel, dtype=float), robots or {}), list(events))
+    return ref.observe(TruthState(t, np.array(ball, dtype=float), np.array(vel, dtype=float), robots or {}), list(events))
 
 
 def kick(t, rid):
-    return Ev(t, "kick", "blue", rid, {"commanded_speed": 2.5})
+    return SimEvent(t, "kick", "blue", rid, {"commanded_speed": 2.5})
 
 
 def touch(t, rid, face=False):
-    return Ev(t, "touch", "blue", rid, {"face": face})
+    return SimEvent(t, "touch", "blue", rid, {"face": face})
 
 
 def goal(t):
-    return Ev(t, "goal", "blue", None, {"scoring_team": "blue"})
+    return SimEvent(t, "goal", "blue", None, {"scoring_team": "blue"})
 
 
 def test_there_is_a_body_bounce_class():
@@ -97,7 +78,7 @@ def test_a_body_bounce_that_rolls_out_is_a_body_bounce():
     ref = referee()
     step(ref, 0.1, events=[kick(0.1, 0)])
     step(ref, 0.6, events=[touch(0.6, 1, face=False)])
-    step(ref, 1.2, events=[Ev(1.2, "out", "blue", 1)])
+    step(ref, 1.2, events=[SimEvent(1.2, "out", "blue", 1, {})])
     assert (ref.outcome, ref.failure) == ("out_of_field", "body_bounce")
     assert ref.metrics["touch_B_face"] is False and ref.summary()["t_touch_B"] == 0.6
 
@@ -118,7 +99,7 @@ def test_the_bounce_class_needs_the_redirector():
     ref = referee("direct-pass")
     step(ref, 0.1, events=[kick(0.1, 0)])
     step(ref, 0.6, events=[touch(0.6, 2)])
-    step(ref, 1.2, events=[Ev(1.2, "out", "blue", 2)])
+    step(ref, 1.2, events=[SimEvent(1.2, "out", "blue", 2, {})])
     assert ref.failure == "missed_redirect"
 
 
