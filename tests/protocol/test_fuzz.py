@@ -1,5 +1,6 @@
 """Bounded-time fuzzing of every decoder: random bytes, mutated valid packets, and a short atheris run."""
 
+import resource
 import subprocess
 import sys
 from pathlib import Path
@@ -73,8 +74,12 @@ def test_nan_and_huge_values_in_valid_packets_are_dropped():
 
 def test_atheris_runs_clean_for_a_few_seconds(tmp_path):
     pytest.importorskip("atheris")
+    # libFuzzer checks the peak RSS (getrusage), and Linux carries a process's peak across fork and
+    # exec: the fuzzer starts with this pytest process's peak (over 1 GB late in the whole suite,
+    # which made a 1 GB limit fail on CI at once). So the limit is 1 GB above what it inherits.
+    inherited = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss // 1024  # [MB] (Linux: ru_maxrss in kB)
     proc = subprocess.run([sys.executable, str(FUZZ / "fuzz_inbound.py"), str(tmp_path), str(FUZZ / "corpus"),
-                           "-max_total_time=4", "-timeout=5", "-rss_limit_mb=1024"],
+                           "-max_total_time=4", "-timeout=5", f"-rss_limit_mb={inherited + 1024}"],
                           cwd=tmp_path, capture_output=True, text=True, timeout=60)
     assert proc.returncode == 0, proc.stderr[-3000:]
     assert "Done" in proc.stderr
