@@ -283,7 +283,9 @@ def test_trial_comparison(browser, tmp_path):
     from sslcombo.scenario import load_scenario
     from sslcombo.viewer.results import ResultsFolder
 
-    sc = load_scenario("experiment-2")  # its first trials: missed redirects and goals
+    # on the first 'varied' plants its first trials are missed redirects and a goal (on 'exact', since
+    # C's along-pass-line control, all four score: nothing to compare)
+    sc = load_scenario("experiment-2").with_(plant="varied")
     ts = run_trials(sc, tmp_path / "runs" / sc.name, trials=4, record=4, workers=1)
     classes = [r["cls"] for r in ts.records]
     assert "success" in classes and len(set(classes)) > 1, classes
