@@ -252,13 +252,20 @@ def engines_cmd(trials, workers, backend, scheduler, seed, fresh, record, progre
     _fail_on_errors(doc)
 
 
+def _situation_run_options(f):
+    """--workers, --backend and --progress of the studies that run one trial per random situation."""
+    for opt in reversed((click.option("--workers", type=click.IntRange(min=1), default=1, show_default=True),
+                         click.option("--backend", type=click.Choice(BACKENDS), default="local", show_default=True),
+                         click.option("--progress/--no-progress", default=False, show_default=True))):
+        f = opt(f)
+    return f
+
+
 @study.command(name="success-model")
 @click.option("--trials", type=click.IntRange(min=40), default=900, show_default=True,
               help="Monte Carlo trials (random situations, B and C placed at random, random kick speeds).")
 @click.option("--seed", type=click.IntRange(min=0), default=1, show_default=True)
-@click.option("--workers", type=click.IntRange(min=1), default=1, show_default=True)
-@click.option("--backend", type=click.Choice(BACKENDS), default="local", show_default=True)
-@click.option("--progress/--no-progress", default=False, show_default=True)
+@_situation_run_options
 @click.option("--model-out", type=click.Path(dir_okay=False), default=None,
               help="Also write the model here (e.g. src/sslcombo/data/success_model.json, the shipped one).")
 @click.option("--out", type=click.Path(file_okay=False), default="results", show_default=True,
@@ -284,9 +291,7 @@ def success_model_cmd(trials, seed, workers, backend, progress, model_out, out):
 @click.option("--situations", type=click.IntRange(min=2), default=60, show_default=True,
               help="Random starting situations (each played 4 ways: 2 positionings x 2 defences).")
 @click.option("--seed", type=click.IntRange(min=0), default=2, show_default=True)
-@click.option("--workers", type=click.IntRange(min=1), default=1, show_default=True)
-@click.option("--backend", type=click.Choice(BACKENDS), default="local", show_default=True)
-@click.option("--progress/--no-progress", default=False, show_default=True)
+@_situation_run_options
 @click.option("--out", type=click.Path(file_okay=False), default="results", show_default=True,
               help="Output directory (files go to OUT/study/).")
 @_guard
