@@ -154,11 +154,12 @@ def build(s: Scenario, seed: int, plant_seed: int | None = None, learner=None, a
     sim.arrange(arrangement, ball=poses.ball)
     # Each team knows the response of its own robots (radio delay, drive lag, limits): the nominal
     # one, or the calibrated one; never the plant's draws. The paper-2006 AI has no such model.
-    if not parse_ai(s.ai).predict_response:
+    ai = parse_ai(s.ai)
+    if not ai.predict_response:
         beliefs = replace(beliefs, response=None)
     blue_wm = WorldModel(fld, beliefs.ball, our_team="blue", attack_positive_x=True, response=beliefs.response,
                          own_kicks=(OwnKickModel(beliefs.redirect, ours.kicker_offset, ours.radius)
-                                    if s.predict_kicks and parse_ai(s.ai).predict_kicks else None))
+                                    if s.predict_kicks and ai.predict_kicks else None))
     adaptive = play_params(s).selector == "adaptive"
     if adaptive and learner is None:
         raise ConfigError(f"scenario {s.name!r} asks for selector 'adaptive': give the episode a PlayLearner "
