@@ -25,6 +25,7 @@ from ..errors import StateError
 from ..stp.adaptive import ARMS
 from .backends import make_backend
 from .journal import Journal
+from .progress import TrialProgress
 from .stats import rate
 from .situations import DEFENCES, situation
 from .trials import TrialTask, run_trial, trial_plant, trial_seed
@@ -66,14 +67,8 @@ def run_cells(out, seed: int, situations: int, defences=tuple(DEFENCES), plays=P
                         s = situation(seed, i, d, p)
                         tasks.append(CellTask(d, p, TrialTask(s, i, trial_seed(seed, i), None, *trial_plant(s, i))))
         be = make_backend("local", workers)
-        bar = None
+        bar = TrialProgress("selection study", len(tasks), workers=workers) if progress and tasks else None
         try:
-            if progress and tasks:
-                from rich.progress import Progress
-
-                bar = Progress()
-                bar.start()
-                bt = bar.add_task("selection study", total=len(tasks))
             errors = []
             for d, p, rec in be.imap_unordered(run_cell_trial, tasks):
                 if rec["cls"] == "error":
@@ -81,10 +76,10 @@ def run_cells(out, seed: int, situations: int, defences=tuple(DEFENCES), plays=P
                 else:
                     journals[(d, p)].append(rec)
                 if bar is not None:
-                    bar.update(bt, advance=1)
+                    bar.advance(rec["cls"] == "success")
         finally:
             if bar is not None:
-                bar.stop()
+                bar.close()
             be.close()
         if errors:
             raise StateError(f"{len(errors)} selection trial(s) raised (first: {errors[0].get('error')}); "

@@ -20,6 +20,7 @@ from ..errors import ConfigError
 from ..scenario import Scenario
 from .backends import make_backend
 from .journal import code_hash
+from .progress import TrialProgress
 from .trials import TrialTask, run_trial, trial_plant, trial_seed
 
 
@@ -62,15 +63,9 @@ def run_single_trials(scenarios: list[Scenario], path: str | Path, *, workers: i
     tasks = [TrialTask(s, 0, trial_seed(s.seed, 0), None, *trial_plant(s, 0)) for s in todo]
     by_name = {t.scenario.name: t.scenario for t in tasks}
     errors = 0
-    bar = None
+    bar = TrialProgress(path.parent.name, len(tasks), workers=workers) if progress and tasks else None
     be = make_backend(backend, workers)
     try:
-        if progress and tasks:
-            from rich.progress import Progress
-
-            bar = Progress(transient=False)
-            bar.start()
-            task_id = bar.add_task(path.parent.name, total=len(tasks))
         with path.open("a", encoding="utf-8") as fh:
             for rec in be.imap_unordered(_run_named, tasks):
                 s = by_name[rec["name"]]
@@ -84,10 +79,10 @@ def run_single_trials(scenarios: list[Scenario], path: str | Path, *, workers: i
                     os.fsync(fh.fileno())
                     done[s.name] = line
                 if bar is not None:
-                    bar.update(task_id, advance=1)
+                    bar.advance(rec["cls"] == "success")
     finally:
         if bar is not None:
-            bar.stop()
+            bar.close()
         be.close()
     return [done[n] for n in names if n in done], errors
 
