@@ -27,3 +27,17 @@ def write_text(path: str | Path, text: str) -> Path:
 def write_json(doc: dict, path: str | Path) -> Path:
     """``doc`` as indented JSON (no NaN), atomically."""
     return write_text(path, json.dumps(doc, indent=2, allow_nan=False) + "\n")
+
+
+def save_figure(fig, path: str | Path, **savefig_kw) -> Path:
+    """Save a matplotlib figure to ``path`` (format from its suffix) through a temporary file and a rename."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        fig.savefig(tmp, format=path.suffix.lstrip(".") or "png", **savefig_kw)
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    return path

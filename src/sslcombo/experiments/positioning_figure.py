@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..atomic import save_figure
 from ..geometry.field import load_field
 from ..profiles import load_robot_profile
 from ..stp import evaluation as ev
@@ -123,8 +124,7 @@ def draw_positioning(ch: dict, path: str | Path, title: str) -> dict:
     if im is not None:
         fig.colorbar(im, ax=list(axes), shrink=0.8, label="P(success)")
     fig.suptitle(title, fontsize=10)
-    Path(path).parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path, dpi=110)
     plt.close(fig)
     return {"path": str(path), **{k: {kk: (v.tolist() if isinstance(v, np.ndarray) else v) for kk, v in ch[k].items()}
                                   for k in ("triangle", "search") if k in ch}}

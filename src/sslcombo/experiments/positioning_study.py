@@ -23,6 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import __version__
+from ..atomic import save_figure
 from ..stp.success_features import features_123
 from ..stp.success_model import load_success_model
 from .results import document, write_atomic, write_json
@@ -123,7 +124,7 @@ def plot_study(summary: dict, path: Path, title: str) -> None:
     ax.legend(fontsize=8)
     ax.set_title(title, fontsize=9)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path, dpi=110)
     plt.close(fig)
 
 

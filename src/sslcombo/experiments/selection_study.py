@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..atomic import save_figure
 from ..stp.adaptive import ARMS, RULES, LearnerConfig, PlayLearner
 from .adaptive_runs import WINDOW, fixed, late_rate, learning_run, new_learner, replay, switching, windows
 from .journal import code_hash
@@ -156,11 +157,8 @@ def plot_replays(doc: dict, path: Path) -> Path:
     fig.suptitle(f"Adaptive selector replayed on the measured outcomes ({doc['situations']} situations per defence, "
                  f"mean of {es[0]['adaptive_replay']['thompson']['replays']} replays)", fontsize=10)
     fig.tight_layout(rect=(0, 0.04, 1, 1))
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.tmp.png")
-    fig.savefig(tmp, dpi=110)
+    save_figure(fig, path, dpi=110)
     plt.close(fig)
-    tmp.replace(path)
     return path
 
 
@@ -268,8 +266,6 @@ def plot_learning(folder: Path, path: Path) -> Path | None:
     fig.suptitle("Adaptive selector on the simulator: fresh random situations, one learner carried through the run",
                  fontsize=10)
     fig.tight_layout()
-    tmp = path.with_name(f".{path.name}.tmp.png")
-    fig.savefig(tmp, dpi=110)
+    save_figure(fig, path, dpi=110)
     plt.close(fig)
-    tmp.replace(path)
     return path

@@ -16,6 +16,7 @@ import math
 
 import numpy as np
 
+from ..atomic import save_figure
 from ..errors import ConfigError
 from ..geometry.field import load_field
 from ..profiles import load_robot_profile
@@ -194,7 +195,7 @@ def plot_reliability(reports: dict, path, title: str) -> None:
         ax.legend(loc="upper left", fontsize=8)
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path, dpi=110)
     plt.close(fig)
 
 
