@@ -96,13 +96,15 @@ class Selector:
         if ctx.params.selector == "adaptive" and (learner is None or rng is None):
             raise StateError("selector 'adaptive' needs a PlayLearner and a random generator (TeamAI(learner=..., "
                              "rng=...))")
+        if ctx.params.positioning == "search" and rng is None:
+            raise StateError("positioning 'search' needs a random generator for its candidates (TeamAI(rng=...))")
         self.ctx = ctx
         self.learner = learner
         self.rng = rng
         #: the adaptive selector's pick for this attack: {"class", "play", "values"} (None: not yet / not adaptive)
         self.choice: dict | None = None
         #: the real-time search (``positioning="search"``), drawing its candidates from ``rng``
-        self.search = (PositioningSearch(load_success_model(), ctx.params, rng if rng is not None else np.random.default_rng(0))
+        self.search = (PositioningSearch(load_success_model(), ctx.params, rng)
                        if ctx.params.positioning == "search" else None)
         self._searched = None
         self.fixed_roles = dict(roles) if roles else None
