@@ -1,4 +1,5 @@
-"""Shared fixtures of the viewer's tests: a real recording, written to disk once per session."""
+"""Shared fixtures of the viewer's tests: a real recording, written to disk once per session, and a
+headless chromium per browser-test module."""
 
 from __future__ import annotations
 
@@ -9,6 +10,7 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).parent))
 
+from viewer_browser_util import CHROMIUM_ARGS, chromium_or_skip  # noqa: E402
 from viewer_sim_recording import make_recording  # noqa: E402
 
 from sslcombo import recording  # noqa: E402
@@ -38,3 +40,17 @@ def episode_doc() -> dict:
 @pytest.fixture(scope="session")
 def episode_file(episode_doc, tmp_path_factory) -> Path:
     return recording.save(episode_doc, tmp_path_factory.mktemp("episode") / "experiment-1-seed-1.json.gz")
+
+
+@pytest.fixture(scope="module")
+def browser():
+    """One headless chromium for a module's tests (each test opens its own page)."""
+    exe = chromium_or_skip()
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as pw:
+        b = pw.chromium.launch(executable_path=exe, headless=True, args=CHROMIUM_ARGS)
+        try:
+            yield b
+        finally:
+            b.close()

@@ -16,26 +16,12 @@ from pathlib import Path
 
 import pytest
 
-from viewer_browser_util import CHROMIUM_ARGS, ServerThread, chromium_or_skip
+from viewer_browser_util import ServerThread
 from sslcombo.viewer.sources import RecordingSource
 
 pytestmark = [pytest.mark.browser, pytest.mark.timeout(120)]
 
 ARTIFACTS = Path(__file__).resolve().parents[2] / "test-artifacts"
-
-
-@pytest.fixture(scope="module")
-def browser():
-    """One headless chromium for the module's tests (each test opens its own page)."""
-    exe = chromium_or_skip()
-    from playwright.sync_api import sync_playwright
-
-    with sync_playwright() as pw:
-        b = pw.chromium.launch(executable_path=exe, headless=True, args=CHROMIUM_ARGS)
-        try:
-            yield b
-        finally:
-            b.close()
 
 
 TEAM_RGB = {"blue": (0x1E, 0x5C, 0xFF), "yellow": (0xFF, 0xD6, 0x00)}

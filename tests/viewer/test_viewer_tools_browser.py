@@ -20,7 +20,7 @@ from pathlib import Path
 
 import pytest
 
-from viewer_browser_util import CHROMIUM_ARGS, ServerThread, chromium_or_skip
+from viewer_browser_util import ServerThread
 from sslcombo.viewer.sources import RecordingSource
 
 pytestmark = [pytest.mark.browser, pytest.mark.timeout(120)]
@@ -29,19 +29,6 @@ ARTIFACTS = Path(__file__).resolve().parents[2] / "test-artifacts"
 TEAM_RGB = {"blue": (0x1E, 0x5C, 0xFF), "yellow": (0xFF, 0xD6, 0x00)}
 BALL_SPEED_RGB = (0xFF, 0x7A, 0x00)
 SUCCESS_RGB = (0x4C, 0xD9, 0x64)
-
-
-@pytest.fixture(scope="module")
-def browser():
-    exe = chromium_or_skip()
-    from playwright.sync_api import sync_playwright
-
-    with sync_playwright() as pw:
-        b = pw.chromium.launch(executable_path=exe, headless=True, args=CHROMIUM_ARGS)
-        try:
-            yield b
-        finally:
-            b.close()
 
 
 def close(rgb, want, tol=45) -> bool:
