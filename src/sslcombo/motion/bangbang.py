@@ -52,6 +52,10 @@ def _limits(vmax, acc, brake):
 
 
 def _vec2(name, v):
+    if type(v) is np.ndarray and v.shape == (2,) and v.dtype == np.float64:  # the common case, checked cheaply
+        if math.isfinite(v[0]) and math.isfinite(v[1]):
+            return v
+        raise InputError(f"{name} must be finite, got {v!r}")
     try:
         a = np.asarray(v, dtype=float)
     except (TypeError, ValueError) as exc:
@@ -64,6 +68,8 @@ def _vec2(name, v):
 
 
 def _scalar(name, v):
+    if type(v) is float and math.isfinite(v):
+        return v
     a = np.asarray(v, dtype=float)
     if a.ndim != 0 or not np.isfinite(a):
         raise InputError(f"{name} must be a finite number, got {v!r}")
@@ -210,6 +216,17 @@ class Trajectory1D:
         start = 0.0
         for dur, a in zip(self.durations, self.accelerations):
             tau = np.clip(t - start, 0.0, dur)
+            pos = pos + vel * tau + 0.5 * a * tau * tau
+            vel = vel + a * tau
+            start += dur
+        return pos, vel
+
+    def state_at_one(self, t: float) -> tuple[float, float]:
+        """``state_at`` of one time ``t`` [s], as floats: the same operations on floats, bit for bit."""
+        t = float(t)
+        pos, vel, start = float(self.p0), float(self.v0), 0.0
+        for dur, a in zip(self.durations, self.accelerations):
+            tau = min(max(t - start, 0.0), dur)
             pos = pos + vel * tau + 0.5 * a * tau * tau
             vel = vel + a * tau
             start += dur

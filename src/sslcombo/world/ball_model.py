@@ -11,6 +11,7 @@ i.e. a ball that was just kicked. A ball whose speed is at or below ``switch_spe
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -145,6 +146,56 @@ class TwoPhaseBall:
             dist = ds + (v1 * tr - 0.5 * self.acc_roll * tr * tr)
             spd = max(v1 - self.acc_roll * (t - ts), 0.0)
         return x + dx * dist, y + dy * dist, dx * spd, dy * spd
+
+
+    # -- one ball, in floats ------------------------------------------------------------------
+    # ``_phases``, ``stop_distance``, ``time_to_distance`` and ``speed_after_distance`` for one
+    # speed and one distance: the same operations in the same order on Python floats (``max``/
+    # ``min`` for numpy's maximum/minimum, a division by zero as numpy's inf or nan), so bit for bit
+    # the vectorised results (tests/world/test_ball_model_one.py) at a fraction of the cost.
+    def _phases_one(self, speed: float, switch_speed) -> tuple[float, float, float, float]:
+        v = max(float(speed), 0.0)
+        vs = self.k_switch * v if switch_speed is None else max(float(switch_speed), 0.0)
+        v1 = min(v, vs)
+        return v, v1, (v - v1) / self.acc_slide, (v * v - v1 * v1) / (2.0 * self.acc_slide)
+
+    def stop_distance_one(self, speed: float, switch_speed=None) -> float:
+        """``stop_distance`` of one speed [m/s], as a float [m]."""
+        _, v1, _, ds = self._phases_one(speed, switch_speed)
+        return ds + v1 * v1 / (2.0 * self.acc_roll)
+
+    def time_to_distance_one(self, speed: float, distance: float, switch_speed=None) -> float:
+        """``time_to_distance`` of one speed and distance, as a float [s] (``inf`` where it stops short)."""
+        v, v1, ts, ds = self._phases_one(speed, switch_speed)
+        d = max(float(distance), 0.0)
+        if d <= ds:
+            if d <= 0:
+                return 0.0
+            m = min(d, ds)
+            t_s = _divide(2.0 * m, v + math.sqrt(max(v * v - 2.0 * self.acc_slide * m, 0.0)))
+            return 0.0 if math.isnan(t_s) else t_s
+        dr = d - ds
+        disc_r = v1 * v1 - 2.0 * self.acc_roll * max(dr, 0.0)
+        if not disc_r >= 0:
+            return ts + math.inf
+        t_r = _divide(2.0 * max(dr, 0.0), v1 + math.sqrt(max(disc_r, 0.0)))
+        return ts + (math.inf if math.isnan(t_r) else t_r)
+
+    def speed_after_distance_one(self, speed: float, distance: float, switch_speed=None) -> float:
+        """``speed_after_distance`` of one speed and distance, as a float [m/s]."""
+        v, v1, ts, ds = self._phases_one(speed, switch_speed)
+        d = max(float(distance), 0.0)
+        s2 = v * v - 2.0 * self.acc_slide * d if d <= ds else v1 * v1 - 2.0 * self.acc_roll * (d - ds)
+        return math.sqrt(max(s2, 0.0))
+
+
+def _divide(a: float, b: float) -> float:
+    """``a / b`` as numpy divides floats: inf (signed) or nan for a zero ``b``."""
+    if b != 0.0:
+        return a / b
+    if a == 0.0 or math.isnan(a):
+        return math.nan
+    return math.copysign(math.inf, a) * math.copysign(1.0, b)
 
 
 def load_ball(name: str = "default") -> TwoPhaseBall:

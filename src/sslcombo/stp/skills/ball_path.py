@@ -31,19 +31,27 @@ class BallPath:
     @property
     def length(self) -> float:
         """[m] distance until the ball stops."""
-        return float(self.model.stop_distance(self.speed, self.switch_speed))
+        return self.model.stop_distance_one(self.speed, self.switch_speed)
 
+    # a float ``s`` (the skills' common call) takes the model's float versions: the same numbers
     def point(self, s):
         """[m] point(s) at arc length ``s`` [m] (scalar -> (2,), (N,) -> (N, 2))."""
+        if isinstance(s, float):
+            o, d = self.origin, self.direction
+            return np.array([o[0] + s * d[0], o[1] + s * d[1]])
         s = np.asarray(s, dtype=float)
         return self.origin + s[..., None] * self.direction
 
     def time_at(self, s):
         """[s] absolute time the ball reaches arc length ``s`` [m] (``inf`` beyond its stop)."""
+        if isinstance(s, float):
+            return self.t0 + self.model.time_to_distance_one(self.speed, s, self.switch_speed)
         return self.t0 + self.model.time_to_distance(self.speed, s, self.switch_speed)
 
     def speed_at(self, s):
         """[m/s] ball speed at arc length ``s`` [m]."""
+        if isinstance(s, float):
+            return self.model.speed_after_distance_one(self.speed, s, self.switch_speed)
         return self.model.speed_after_distance(self.speed, s, self.switch_speed)
 
     def along(self, p) -> float:
@@ -59,8 +67,11 @@ class BallPath:
     def sample(self, s_end: float | None = None, n: int = 16) -> tuple[tuple[float, float], ...]:
         """``n`` points of the path from the ball to ``s_end`` [m] (default: the stop point)."""
         end = self.length if s_end is None else min(max(s_end, 0.0), self.length)
-        pts = self.point(np.linspace(0.0, end, max(int(n), 2)))
-        return tuple((float(x), float(y)) for x, y in pts)
+        n = max(int(n), 2)
+        step = float(end) / (n - 1)  # np.linspace(0, end, n)'s arithmetic: i * step, the last exactly end
+        o0, o1, d0, d1 = float(self.origin[0]), float(self.origin[1]), float(self.direction[0]), float(self.direction[1])
+        ss = [i * step if step != 0.0 else i / (n - 1) * float(end) for i in range(n - 1)] + [float(end)]
+        return tuple((o0 + s * d0, o1 + s * d1) for s in ss)
 
 
 def ball_path(ball: BallState, model: TwoPhaseBall, now: float, min_speed: float = 1e-3,

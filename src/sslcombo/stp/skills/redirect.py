@@ -221,7 +221,7 @@ class Redirect:
         wmax, alpha = float(prof.max_angular_speed), float(prof.angular_acceleration)
         w0 = min(max(float(robot.omega), -wmax), wmax)
         turn = Trajectory1D.plan(0.0, w0, wrap_angle(heading - robot.theta), wmax, alpha, alpha)
-        turned, w = (float(x) for x in turn.state_at(t))
+        turned, w = turn.state_at_one(t)
         theta = robot.theta + turned
         r = self.ctx.contact_offset * heading_vector(theta)
         return pos, theta, vel + w * np.array([-r[1], r[0]])

@@ -3,7 +3,8 @@
 Seen from the ball, each obstacle (goalkeeper, defenders) hides an angular interval of the
 goal mouth: its centre direction +- asin((robot radius + ball radius) / distance). The open
 intervals are what is left of the mouth between the posts; the shot aims at the middle of the
-widest one. Vectorised over obstacles (sort + running maximum, no loop over obstacles).
+widest one: the shadows sorted by their start, and the gaps between the running maximum
+of their ends and the next start.
 """
 
 from __future__ import annotations
@@ -39,6 +40,10 @@ def open_intervals(origin, left_post, right_post, obstacles, obstacle_radius: fl
 
     Angles are world angles, returned sorted by width, widest first. ``obstacles`` (M, 2) are
     discs of ``obstacle_radius`` [m]; only those nearer than the goal line matter.
+
+    The angles, distances and half-widths are numpy's (one ufunc call each over the obstacles,
+    as numpy rounds them); the sweep over the few shadows is plain float arithmetic, which gives
+    numpy's vectorised results bit for bit at a fraction of its per-call cost.
     """
     o = require_point("shot origin", origin)
     lp = require_point("left post", left_post)
@@ -48,35 +53,44 @@ def open_intervals(origin, left_post, right_post, obstacles, obstacle_radius: fl
         raise InputError(f"shot obstacles must be finite positions, got {obstacles!r}")
     if not (math.isfinite(obstacle_radius) and obstacle_radius >= 0):
         raise InputError(f"obstacle radius must be a finite number >= 0 m, got {obstacle_radius!r}")
-    centre = 0.5 * (lp + rp)
-    ref = math.atan2(centre[1] - o[1], centre[0] - o[0])  # angles relative to the goal centre
+    ox, oy = float(o[0]), float(o[1])
+    cx, cy = 0.5 * (float(lp[0]) + float(rp[0])), 0.5 * (float(lp[1]) + float(rp[1]))
+    ref = math.atan2(cy - oy, cx - ox)  # angles relative to the goal centre
+    two_pi = 2 * math.pi
 
-    def rel(p):
-        return np.remainder(np.arctan2(p[..., 1] - o[1], p[..., 0] - o[0]) - ref + np.pi, 2 * np.pi) - np.pi
+    def rel(a: float) -> float:  # np.remainder's floored modulo is Python's %
+        return (a - ref + math.pi) % two_pi - math.pi
 
-    a_r, a_l = float(rel(rp)), float(rel(lp))
+    a_r = rel(float(np.arctan2(float(rp[1]) - oy, float(rp[0]) - ox)))
+    a_l = rel(float(np.arctan2(float(lp[1]) - oy, float(lp[0]) - ox)))
     lo_g, hi_g = min(a_r, a_l), max(a_r, a_l)
     if hi_g - lo_g <= 0.0:
         return np.zeros((0, 2))
-    rvec = obs - o
-    dist = np.hypot(rvec[:, 0], rvec[:, 1])
-    goal_dist = float(np.hypot(*(centre - o)))
-    near = dist < goal_dist + obstacle_radius
-    half = np.arcsin(np.clip(obstacle_radius / np.maximum(dist, 1e-9), 0.0, 1.0))
-    ang = rel(obs)
-    keep = near & (np.abs(ang) < np.pi / 2 + half)
-    starts = np.clip(ang[keep] - half[keep], lo_g, hi_g)
-    ends = np.clip(ang[keep] + half[keep], lo_g, hi_g)
-    order = np.argsort(starts, kind="stable")
-    starts, ends = starts[order], ends[order]
+    goal_dist = float(np.hypot(cx - ox, cy - oy))
+    shadows = []  # (start, end) of each shadow in the mouth
+    if obs.shape[0]:
+        rx, ry = obs[:, 0] - ox, obs[:, 1] - oy
+        dist = np.hypot(rx, ry)
+        half = np.arcsin(np.clip(obstacle_radius / np.maximum(dist, 1e-9), 0.0, 1.0)).tolist()
+        ang = np.arctan2(ry, rx).tolist()
+        reach_max = goal_dist + obstacle_radius
+        for d, h, a in zip(dist.tolist(), half, ang):
+            a = rel(a)
+            if d < reach_max and abs(a) < math.pi / 2 + h:
+                shadows.append((min(max(a - h, lo_g), hi_g), min(max(a + h, lo_g), hi_g)))
+        shadows.sort(key=lambda se: se[0])  # stable, as numpy's stable argsort
     # gaps: before the first shadow, between shadows (start > running max of previous ends), after
-    reach = np.maximum.accumulate(ends) if ends.size else ends
-    gap_lo = np.concatenate([[lo_g], reach])
-    gap_hi = np.concatenate([starts, [hi_g]])
-    ok = gap_hi - gap_lo > 1e-12
-    out = np.stack([gap_lo[ok], gap_hi[ok]], axis=1) + ref
-    widths = out[:, 1] - out[:, 0]
-    return out[np.argsort(-widths, kind="stable")]
+    gaps = []
+    lo, reach = lo_g, None
+    for start, end in shadows:
+        if start - lo > 1e-12:
+            gaps.append((lo + ref, start + ref))
+        reach = end if reach is None else max(reach, end)
+        lo = reach
+    if hi_g - lo > 1e-12:
+        gaps.append((lo + ref, hi_g + ref))
+    gaps.sort(key=lambda g: -(g[1] - g[0]))
+    return np.array(gaps, dtype=float).reshape(-1, 2)
 
 
 def best_shot(field: Field, origin, obstacles, obstacle_radius: float, post_margin: float = 0.0) -> ShotChoice:
