@@ -27,7 +27,8 @@ from .cache import default_cache_dir
 
 #: the modules that define numba kernels (``tests/test_kernels_warmup.py`` checks the list is complete)
 KERNEL_MODULES = ("sslcombo.motion._kernels", "sslcombo.analysis._kernels", "sslcombo.sim.limits",
-                  "sslcombo.sim.contact_scan", "sslcombo.sim.vision", "sslcombo.stp.success_features")
+                  "sslcombo.sim.contact_scan", "sslcombo.sim.vision", "sslcombo.stp.success_features",
+                  "sslcombo.world.kick_fit", "sslcombo.stp.skills.aim_kernels")
 MESSAGE = "compiling kernels (first run only)"
 
 

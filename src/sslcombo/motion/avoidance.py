@@ -30,6 +30,10 @@ _SAMPLES = 14
 _HORIZON = 1.5  #: [s] how far ahead collisions are checked
 
 
+#: the state types ``as_obstacle`` turns into an ``Obstacle`` at their position and velocity, with this radius
+_STATES = {RobotState: ROBOT_RADIUS, BallState: BALL_RADIUS}
+
+
 @dataclass(frozen=True, slots=True)
 class Obstacle:
     """A circle to keep clear of."""
@@ -77,14 +81,15 @@ def waypoint(pos, vel, goal, obstacles: Iterable, clearance: float, vmax: float,
 
     ``pos``/``vel`` may be the robot's state ``lead`` [s] after the obstacles' (the time a command
     takes effect): the obstacles are moved on by their velocity times ``lead`` first."""
-    obs = [as_obstacle(o) for o in obstacles]
+    obs = [o if type(o) in _STATES else as_obstacle(o) for o in obstacles]  # states: read as they are
     if not obs:
         return np.asarray(goal, dtype=float)
     ov = np.array([o.vel for o in obs], dtype=float).reshape(-1, 2)
-    oc = np.array([o.center for o in obs], dtype=float).reshape(-1, 2)
+    oc = np.array([o.pos if type(o) in _STATES else o.center for o in obs], dtype=float).reshape(-1, 2)
     if lead:
         oc = oc + ov * float(lead)
-    orad = np.array([o.radius for o in obs], dtype=float) + float(clearance)
+    orad = np.array([_STATES[type(o)] if type(o) in _STATES else o.radius for o in obs], dtype=float) \
+        + float(clearance)
     wx, wy = _via_point(float(pos[0]), float(pos[1]), float(vel[0]), float(vel[1]), float(goal[0]), float(goal[1]),
                         float(vmax), float(acc), float(brake), _HORIZON, _SAMPLES, oc, ov, orad)
     return np.array([wx, wy])

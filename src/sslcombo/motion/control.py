@@ -50,6 +50,9 @@ HEADROOM_SIGMAS = 3.0  #: braking is planned to leave room for a speed this many
 
 
 def _vec(name, v) -> np.ndarray:
+    if type(v) is np.ndarray and v.shape == (2,) and v.dtype == np.float64 \
+            and math.isfinite(v[0]) and math.isfinite(v[1]):
+        return v  # the common case: np.asarray would return it as it is
     try:
         a = np.asarray(v, dtype=float)
     except (TypeError, ValueError) as exc:

@@ -25,6 +25,7 @@ import numpy as np
 
 from .ball_model import TwoPhaseBall
 from .kalman import PointFilter
+from .kick_fit import fit_kick
 from .state import BallState
 from .tracking_config import TrackingConfig
 
@@ -186,7 +187,7 @@ class BallTracker:
         candidate with the least residual wins. A switch is taken as seen once
         ``kick_fit_after_switch`` detections follow it: ``switch_speed`` is then measured, not
         assumed to be ``k_switch`` times the kick speed, and the filter carries on alone. Until
-        then the fit replaces the filter's mean.
+        then the fit replaces the filter's mean. The fit itself is the compiled ``kick_fit.fit_kick``.
         """
         pts = self.fit
         if t is not None:
@@ -195,54 +196,24 @@ class BallTracker:
         if len(pts) > cfg.kick_fit_points:
             self._end_fit()
             return
-        arr = np.asarray(pts)
-        tau = arr[:, 0] - self.kicked_at
-        xy = arr[:, 1:]
         f = self.f
-        if len(pts) >= 3:
-            tc = tau - tau.mean()
-            slope = (tc @ (xy - xy.mean(axis=0))) / max(float(tc @ tc), 1e-12)
-        else:
-            slope = np.array([f.vx, f.vy])
-        sp = float(np.hypot(*slope))
-        if sp < 1e-6:
+        a0, ar = self.model.acc_slide, self.model.acc_roll
+        status, s0, v, acc, tau_s, last, n_after, rx, ry, dx, dy, c = fit_kick(
+            np.asarray(pts, dtype=float), float(self.kicked_at), float(f.vx), float(f.vy), ar, a0,
+            1.0 / cfg.kick_fit_acc_sigma ** 2, cfg.ball_sigma ** 2)
+        if status == 1:  # no direction
             self._end_fit()
             return
-        d = slope / sp
-        nrm = np.array([-d[1], d[0]])
-        ref = xy[0]
-        s_i = (xy - ref) @ d
-        c = float(np.mean((xy - ref) @ nrm))
-        sig2 = cfg.ball_sigma ** 2
-        a0, ar = self.model.acc_slide, self.model.acc_roll
-        t_last = float(tau[-1])
-        cands = np.append(np.linspace(max(float(tau[0]), 0.0), t_last, 12)[:-1], t_last) if len(pts) >= 5 else np.array([t_last])
-        # design per candidate: columns 1, tau, -(min(tau,ts)^2/2 + ts*max(tau-ts,0)); rhs s + ar*max(tau-ts,0)^2/2
-        ts = cands[:, None]
-        after = np.maximum(tau[None, :] - ts, 0.0)
-        slide = np.minimum(tau[None, :], ts)
-        A = np.stack([np.ones_like(after), np.broadcast_to(tau, after.shape), -(0.5 * slide * slide + ts * after)], axis=2)
-        rhs = s_i[None, :] + 0.5 * ar * after * after
-        prior = 1.0 / cfg.kick_fit_acc_sigma ** 2
-        M = np.einsum("kni,knj->kij", A, A) / sig2
-        M[:, 2, 2] += prior
-        r = np.einsum("kni,kn->ki", A, rhs) / sig2
-        r[:, 2] += prior * a0
-        try:
-            sol = np.linalg.solve(M, r[..., None])[..., 0]
-        except np.linalg.LinAlgError:
+        if status == 2:  # singular normal equations: keep the filter's mean
             return
-        res = np.sum((np.einsum("kni,ki->kn", A, sol) - rhs) ** 2, axis=1) / sig2 + prior * (sol[:, 2] - a0) ** 2
-        k = int(np.argmin(res))
-        s0, v, acc = (float(x) for x in sol[k])
-        tau_s = float(cands[k])
+        ref, d = np.array([rx, ry]), np.array([dx, dy])
+        nrm = np.array([-d[1], d[0]])
         acc = max(acc, 0.0)
         if v <= 0.0:
             self._end_fit()
             return
         tn = f.t - self.kicked_at
-        n_after = int(np.sum(tau > tau_s))
-        if k < len(cands) - 1 and n_after >= cfg.kick_fit_after_switch:
+        if not last and n_after >= cfg.kick_fit_after_switch:
             # the switch is in the data: measured switch speed, and the filter takes over
             v_s = v - acc * tau_s
             if v_s > 0.0:

@@ -27,17 +27,7 @@ from ...errors import InputError
 from ...kick_model import RedirectModel
 from ...profiles import RobotProfile
 from ...world.ball_model import TwoPhaseBall
-
-_GRID_STEPS = np.arange(65, dtype=float)  #: the root bracketing grid of ``aim_for_kick``, in steps
-
-
-def _bracket_grid(hi: float) -> np.ndarray:
-    """``np.linspace(0.0, hi, 65)`` bit for bit (its arithmetic: i * (hi / 64), the end set to ``hi``)
-    without its per-call overhead."""
-    grid = _GRID_STEPS * (hi / 64.0)
-    grid[-1] = hi
-    return grid
-
+from .aim_kernels import kick_root, outgoing_error
 
 @dataclass(frozen=True, slots=True)
 class PassKick:
@@ -99,32 +89,8 @@ def _heading_and_kick(model: RedirectModel, v: np.ndarray, d: np.ndarray, s: flo
 def _error(model: RedirectModel, kick: float, heading: float, v: np.ndarray, d: np.ndarray,
            vc: np.ndarray) -> tuple[float, float]:
     """(angle error [rad] of the model's outgoing ball against ``d``, outgoing speed [m/s])."""
-    out = vc + model.outgoing(kick, (math.cos(heading), math.sin(heading)), v)
-    err = math.atan2(d[0] * out[1] - d[1] * out[0], d[0] * out[0] + d[1] * out[1])
-    return abs(err), math.hypot(float(out[0]), float(out[1]))
-
-
-def _illinois(fn, a: float, b: float, fa: float, fb: float, tol: float = 1e-12) -> float:
-    """Root of ``fn`` in the bracket [a, b] (fa, fb of opposite signs): Illinois regula falsi."""
-    side = 0
-    for _ in range(100):
-        if fb == fa:
-            break
-        x = b - fb * (b - a) / (fb - fa)
-        fx = fn(x)
-        if abs(fx) < tol or abs(b - a) < tol:
-            return x
-        if (fx < 0) == (fb < 0):
-            b, fb = x, fx
-            if side == -1:
-                fa *= 0.5
-            side = -1
-        else:
-            a, fa = x, fx
-            if side == 1:
-                fb *= 0.5
-            side = 1
-    return 0.5 * (a + b)
+    return outgoing_error(float(kick), float(heading), float(v[0]), float(v[1]), float(vc[0]), float(vc[1]),
+                          float(d[0]), float(d[1]), model.normal_damping, model.tangential_keep, model.kick_gain)
 
 
 def _inputs(v_ball, target_dir, v_contact) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -152,25 +118,14 @@ def aim_for_kick(model: RedirectModel, v_ball, target_dir, kick_speed: float, v_
     # f(s) = kick needed for outgoing speed s is continuous, tends to +inf, and is <= 0 at
     # s = 0 for a robot at rest (f(0) = -normal_damping |v|); there can be several roots (a
     # ball hitting the back of the robot is one). Bracket them on a grid, refine each, keep the
-    # physical one: the ball meets the kicker face (v.n < 0), heading nearest the target.
+    # physical one: the ball meets the kicker face (v.n < 0), heading nearest the target
+    # (compiled: ``aim_kernels.kick_root``).
     k, c = model.tangential_keep, model.normal_damping + model.tangential_keep
     hi = 2.0 * (model.kick_gain * kick_speed + abs(c) * math.hypot(v[0], v[1]) + math.hypot(vc[0], vc[1])) + 1.0
-    grid = _bracket_grid(hi)
-    wx = grid * d[0] - vc[0] - k * v[0]
-    wy = grid * d[1] - vc[1] - k * v[1]
-    w = np.maximum(np.hypot(wx, wy), 1e-12)
-    f = (w + c * (v[0] * wx + v[1] * wy) / w) / model.kick_gain - kick_speed
-    idx = np.nonzero((f[:-1] < 0) != (f[1:] < 0))[0]
-    base = math.atan2(d[1], d[0])
-    best = None  # ((front contact, -|heading - target angle|), heading, v.n)
-    for i in idx:
-        root = _illinois(lambda x: _heading_and_kick(model, v, d, x, vc)[1] - kick_speed,
-                         float(grid[i]), float(grid[i + 1]), float(f[i]), float(f[i + 1]))
-        heading, _, vn = _heading_and_kick(model, v, d, root, vc)
-        key = (vn < 0.0, -abs(math.remainder(heading - base, 2.0 * math.pi)))
-        if best is None or key > best[0]:
-            best = (key, heading, vn)
-    heading, vn = (best[1], best[2]) if best is not None else (base, float(v @ d))
+    dx, dy, vx, vy, cx, cy = float(d[0]), float(d[1]), float(v[0]), float(v[1]), float(vc[0]), float(vc[1])
+    found, heading, vn = kick_root(dx, dy, vx, vy, cx, cy, k, model.normal_damping, model.kick_gain, kick_speed, hi)
+    if not found:
+        heading, vn = math.atan2(d[1], d[0]), vx * dx + vy * dy
     err, out_speed = _error(model, kick_speed, heading, v, d, vc)
     if err > 1e-6 and not vc.any():  # no root bracketed (degenerate input): the shared grid search
         phi = model.heading_for(kick_speed, v, d)

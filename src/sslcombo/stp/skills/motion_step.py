@@ -26,20 +26,23 @@ def local_to_world(theta: float, forward: float, left: float) -> np.ndarray:
 
 
 def in_corridor(robot: RobotState, target, candidates: list, ctx: SkillContext) -> list:
-    """The ``candidates`` (RobotState/BallState) within reach of the way from ``robot`` to ``target``."""
+    """The ``candidates`` (RobotState/BallState) within reach of the way from ``robot`` to ``target``.
+
+    In floats, one candidate at a time (a handful per call: numpy's per-call cost exceeded the work)."""
     if not candidates:
         return []
-    a = np.asarray(robot.pos, dtype=float)
-    b = np.asarray(target, dtype=float)
-    pts = np.array([c.pos for c in candidates], dtype=float)
-    ab = b - a
-    den = float(ab @ ab)
-    t = np.clip(((pts - a) @ ab) / den, 0.0, 1.0) if den > 1e-12 else np.zeros(len(candidates))
-    near = pts - (a + t[:, None] * ab)
-    dist = np.hypot(near[:, 0], near[:, 1])
+    ax, ay = float(robot.pos[0]), float(robot.pos[1])
+    abx, aby = float(target[0]) - ax, float(target[1]) - ay
+    den = abx * abx + aby * aby
     speed = math.hypot(robot.vel[0], robot.vel[1])
     width = ctx.corridor + speed * speed / (2.0 * ctx.profile.braking)
-    return [c for c, d in zip(candidates, dist) if d < width]
+    out = []
+    for c in candidates:
+        px, py = float(c.pos[0]) - ax, float(c.pos[1]) - ay
+        t = min(max((px * abx + py * aby) / den, 0.0), 1.0) if den > 1e-12 else 0.0
+        if math.hypot(px - t * abx, py - t * aby) < width:
+            out.append(c)
+    return out
 
 
 def drive_to(ctx: SkillContext, robot: RobotState, target, theta: float, world: WorldState, robot_id: int, *,
