@@ -64,6 +64,8 @@ class TwoPhaseBall:
 
     def stop_distance(self, speed, switch_speed=None):
         """Distance [m] the ball travels until it stops."""
+        if _floats(speed, switch_speed):
+            return np.float64(self.stop_distance_one(speed, switch_speed))
         v, v1, ts, ds = self._phases(speed, switch_speed)
         return ds + v1 * v1 / (2.0 * self.acc_roll)
 
@@ -74,6 +76,8 @@ class TwoPhaseBall:
 
     def time_to_distance(self, speed, distance, switch_speed=None):
         """Time [s] the ball needs to travel ``distance`` [m]; ``inf`` where it stops short."""
+        if _floats(speed, distance, switch_speed):
+            return np.float64(self.time_to_distance_one(speed, distance, switch_speed))
         v, v1, ts, ds = self._phases(speed, switch_speed)
         d = np.maximum(np.asarray(distance, dtype=float), 0.0)
         # sliding part: v t - a t^2/2 = d  ->  t = 2d / (v + sqrt(v^2 - 2 a d))
@@ -89,6 +93,8 @@ class TwoPhaseBall:
 
     def speed_after_distance(self, speed, distance, switch_speed=None):
         """Speed [m/s] the ball has after travelling ``distance`` [m] (0 where it stops short)."""
+        if _floats(speed, distance, switch_speed):
+            return np.float64(self.speed_after_distance_one(speed, distance, switch_speed))
         v, v1, ts, ds = self._phases(speed, switch_speed)
         d = np.maximum(np.asarray(distance, dtype=float), 0.0)
         s2_slide = v * v - 2.0 * self.acc_slide * d
@@ -97,6 +103,8 @@ class TwoPhaseBall:
 
     def kick_speed_for(self, distance, arrival_speed):
         """Kick speed [m/s] so that a freshly kicked ball has ``arrival_speed`` after ``distance``."""
+        if distance is not None and arrival_speed is not None and _floats(distance, arrival_speed):
+            return np.float64(self.kick_speed_for_one(distance, arrival_speed))
         d = np.maximum(np.asarray(distance, dtype=float), 0.0)
         s = np.maximum(np.asarray(arrival_speed, dtype=float), 0.0)
         k = self.k_switch
@@ -152,7 +160,8 @@ class TwoPhaseBall:
     # ``_phases``, ``stop_distance``, ``time_to_distance`` and ``speed_after_distance`` for one
     # speed and one distance: the same operations in the same order on Python floats (``max``/
     # ``min`` for numpy's maximum/minimum, a division by zero as numpy's inf or nan), so bit for bit
-    # the vectorised results (tests/world/test_ball_model_one.py) at a fraction of the cost.
+    # the vectorised results (tests/world/test_ball_model_one.py) at a fraction of the cost; the
+    # vectorised functions take them (as a numpy float) when every argument is one float.
     def _phases_one(self, speed: float, switch_speed) -> tuple[float, float, float, float]:
         v = max(float(speed), 0.0)
         vs = self.k_switch * v if switch_speed is None else max(float(switch_speed), 0.0)
@@ -181,12 +190,27 @@ class TwoPhaseBall:
         t_r = _divide(2.0 * max(dr, 0.0), v1 + math.sqrt(max(disc_r, 0.0)))
         return ts + (math.inf if math.isnan(t_r) else t_r)
 
+    def kick_speed_for_one(self, distance: float, arrival_speed: float) -> float:
+        """``kick_speed_for`` of one distance and arrival speed, as a float [m/s]."""
+        d = max(float(distance), 0.0)
+        s = max(float(arrival_speed), 0.0)
+        k = self.k_switch
+        v_slide = math.sqrt(s * s + 2.0 * self.acc_slide * d)
+        if s >= k * v_slide:
+            return v_slide
+        return math.sqrt((s * s + 2.0 * self.acc_roll * d) / (k * k + self.acc_roll * (1 - k * k) / self.acc_slide))
+
     def speed_after_distance_one(self, speed: float, distance: float, switch_speed=None) -> float:
         """``speed_after_distance`` of one speed and distance, as a float [m/s]."""
         v, v1, ts, ds = self._phases_one(speed, switch_speed)
         d = max(float(distance), 0.0)
         s2 = v * v - 2.0 * self.acc_slide * d if d <= ds else v1 * v1 - 2.0 * self.acc_roll * (d - ds)
         return math.sqrt(max(s2, 0.0))
+
+
+def _floats(*vals) -> bool:
+    """Every value a float (or numpy float64) or None: the one-ball functions' case."""
+    return all(v is None or type(v) is float or type(v) is np.float64 for v in vals)
 
 
 def _divide(a: float, b: float) -> float:

@@ -35,10 +35,15 @@ from .tracking_config import TrackingConfig
 
 
 def _finite(*vals) -> bool:
-    try:
-        return all(math.isfinite(float(v)) for v in vals)
-    except (TypeError, ValueError):
-        return False
+    for v in vals:  # a loop rather than all(generator): this runs for every detection
+        if type(v) is not float:
+            try:
+                v = float(v)
+            except (TypeError, ValueError):
+                return False
+        if not math.isfinite(v):
+            return False
+    return True
 
 
 _HISTORY = 128  #: commands kept per robot (1.28 s at 100 Hz: longer than a robot stays tracked unseen)
