@@ -24,6 +24,9 @@ class KickMode(enum.Enum):
     ON_CONTACT = "on_contact"  #: arm the kicker: fire the moment the ball sensor feels the ball
 
 
+_NUMBERS = ("forward", "left", "angular", "kick_speed", "dribbler")  #: a RobotCommand's number fields
+
+
 @dataclass(frozen=True, slots=True)
 class RobotCommand:
     """One robot's command for one control cycle, in the robot's own frame."""
@@ -42,9 +45,8 @@ class RobotCommand:
             raise InputError(f"command team must be one of {TEAMS}, got {self.team!r}")
         if not isinstance(self.robot_id, int) or not 0 <= self.robot_id < 16:
             raise InputError(f"command robot_id must be an int in 0..15, got {self.robot_id!r}")
-        for key in ("forward", "left", "angular", "kick_speed", "dribbler"):
-            v = getattr(self, key)
-            if not isinstance(v, (int, float)) or not math.isfinite(v):
+        for key, v in zip(_NUMBERS, (self.forward, self.left, self.angular, self.kick_speed, self.dribbler)):
+            if not ((type(v) is float or isinstance(v, (int, float))) and math.isfinite(v)):
                 raise InputError(f"command {key} for {self.team} {self.robot_id} must be finite, got {v!r}")
         if self.kick_speed < 0:
             raise InputError(f"command kick_speed must be >= 0 m/s, got {self.kick_speed!r}")

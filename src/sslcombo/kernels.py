@@ -29,7 +29,8 @@ from .cache import default_cache_dir
 KERNEL_MODULES = ("sslcombo.motion._kernels", "sslcombo.analysis._kernels", "sslcombo.sim.limits",
                   "sslcombo.sim.contact_scan", "sslcombo.sim.vision", "sslcombo.stp.success_features",
                   "sslcombo.world.kick_fit", "sslcombo.stp.skills.aim_kernels",
-                  "sslcombo.stp.skills.shot_kernels")
+                  "sslcombo.stp.skills.shot_kernels",
+                  "sslcombo.stp.skills.corridor_kernel")
 MESSAGE = "compiling kernels (first run only)"
 
 

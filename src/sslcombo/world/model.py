@@ -234,10 +234,16 @@ class WorldModel:
             if not q:
                 continue
             run = None  # (from, to, wanted kick speed) of the last run of armed commands in [t0, now]
-            for k, (te, speed) in enumerate(q):
+            # a command whose successor arrives before t0 ended before t0: skip them (the oldest ones)
+            n = len(q)
+            first = n
+            while first > 0 and q[first - 1][0] >= t0:
+                first -= 1
+            for k in range(max(first - 1, 0), n):
+                te, speed = q[k]
                 if te > now:
                     break
-                end = min(q[k + 1][0] if k + 1 < len(q) else now, now)
+                end = min(q[k + 1][0] if k + 1 < n else now, now)
                 if speed <= 0 or end < t0:
                     continue
                 run = (run[0], end, speed) if run is not None and abs(run[1] - te) < 1e-9 else (te, end, speed)
