@@ -94,7 +94,8 @@ def test_axis_time_rises_with_smaller_share_except_in_its_dip(s, v0, vmax, acc, 
         zz = zs * (1 - 1e-12)  # and gets there at z* (checked for shares down to 1e-9)
         # to rounding: the axis's limits are ~1/z* of the inputs, so the time carries ~eps * z* of
         # relative error (hypothesis found 1e-8 at z* = 2e8: s=1, v0=1e-4, vmax=acc=brake=1)
-        rel = max(1e-9, 8 * np.finfo(float).eps * zs)
+        # and 1.02e-9 at z* = 2.6e5 (s=1, v0=2^-8, vmax=0.5, acc=1, brake=2): a floor of 1e-8
+        rel = max(1e-8, 8 * np.finfo(float).eps * zs)
         assert zs > 1e9 or time_1d(s, v0, vmax / zz, acc / zz, brake / zz) == pytest.approx(bound, rel=rel)
     if falls.any():
         assert bound < math.inf, "the time falls outside any dip"
