@@ -136,3 +136,31 @@ def test_the_online_adaptation_holds_nothing_of_the_plant():
         assert not any(type(o).__module__.startswith("sslcombo.sim") for o in objects), label
         assert not set(floats) & drawn, label
     assert {0.2, 0.9} <= set(walk(st.adapt)[1])  # it does start from the nominal law
+
+
+def test_the_served_geometry_packet_publishes_the_nominal_ball_not_the_plant():
+    """A networked AI without a calibration takes the geometry packet's ball model: our server
+    publishes the nominal one (what ssl-vision's operators would have configured), never the plant's."""
+    from sslcombo.protocol import convert
+    from sslcombo.protocol.netrun import scenario_server_parts
+    from sslcombo.protocol.ports import LOOPBACK, Endpoint, SimulatorPorts
+    from sslcombo.protocol.proto import ssl_vision_wrapper_pb2 as wrapper_pb
+    from sslcombo.protocol.server import ServerConfig, SimServer
+    from sslcombo.protocol.transport import UdpReceiver
+
+    s = load_scenario("experiment-3").with_(plant="varied")
+    sim, controllers, _ = scenario_server_parts(s, 11, plant_seed=plant_seed(s.seed, 3))
+    assert sim.config.ball != load_ball()  # the plant differs from nominal ...
+    cfg = ServerConfig(ports=SimulatorPorts(LOOPBACK, 0, 0, 0, 0), vision_targets=(), status_every=0)
+    with SimServer(sim, cfg, controllers=controllers) as server:
+        with UdpReceiver(Endpoint(LOOPBACK, 0)) as rx:
+            server.vision_targets.append(Endpoint(LOOPBACK, rx.port))
+            server.publish_geometry()
+            data, _ = rx.recv(2.0)
+            geometry = wrapper_pb.SSL_WrapperPacket.FromString(data).geometry
+    published = convert.geometry_to_ball(geometry, load_ball())
+    nominal = load_ball()
+    assert (published.acc_slide, published.acc_roll, published.k_switch) == pytest.approx(
+        (nominal.acc_slide, nominal.acc_roll, nominal.k_switch))  # ... the packet says what the AI assumes
+    drawn = plant_numbers(build(s, 11, plant_seed(s.seed, 3)).plant)
+    assert not {published.acc_slide, published.acc_roll, published.k_switch} & drawn

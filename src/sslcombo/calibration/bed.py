@@ -31,7 +31,9 @@ class Feedback:
     """What one robot's own sensors reported for the last control step."""
 
     ball_contact: bool  #: the ball sensor felt the ball at the kicker face during the step
-    kicked: bool  #: the kicker fired during the step
+    kicked: bool  #: the kicker fired during the step, or (a bed that infers kicks) the bed learnt of a kick
+    #: [s] (t0, t1) when the kick happened, on the bed's clock (None: during the step that reports it)
+    kick_window: tuple[float, float] | None = None
 
 
 @dataclass(frozen=True, slots=True)
@@ -52,13 +54,16 @@ class TestBed(Protocol):
     field: Field  #: the field's geometry (a team knows it; on the network from the geometry packet)
     robots: tuple[RobotKey, ...]  #: the robots the routine may use
     control_dt: float  #: [s] one ``step``
+    feedback_delay: float  #: [s] how late ``kicked`` may come after the kick (0: in the same step)
 
     @property
     def time(self) -> float:
         """[s] the bed's clock now."""
 
-    def place(self, robots: Mapping[RobotKey, Sequence[float]], ball: Sequence[float] | None = None) -> None:
-        """Teleport robots to (x, y [m], theta [rad]) at rest, and the ball to (x, y) [m] at rest."""
+    def place(self, robots: Mapping[RobotKey, Sequence[float]], ball: Sequence[float] | None = None,
+              ball_velocity: Sequence[float] | None = None) -> None:
+        """Teleport robots to (x, y [m], theta [rad]) at rest, and the ball to (x, y) [m], at rest or
+        rolling in without spin at ``ball_velocity`` (vx, vy) [m/s]."""
 
     def step(self, commands: Sequence[RobotCommand] = ()) -> BedObservation:
         """Send one command per robot (others stop) and advance one control step."""
@@ -67,7 +72,7 @@ class TestBed(Protocol):
 class EngineBed:
     """``TestBed`` over an in-process engine; it exposes nothing of the engine but frames and feedback."""
 
-    __slots__ = ("name", "field", "robots", "control_dt", "_place", "_step", "_clock")
+    __slots__ = ("name", "field", "robots", "control_dt", "feedback_delay", "_place", "_step", "_clock")
 
     def __init__(self, engine, *, name: str, field: Field, robots: Sequence[RobotKey], control_dt: float) -> None:
         for what in ("arrange", "step"):
@@ -84,6 +89,7 @@ class EngineBed:
         self.field = field
         self.robots = keys
         self.control_dt = float(control_dt)
+        self.feedback_delay = 0.0  #: an engine's sensors report a kick in its step
         self._place, self._step, self._clock = _link(engine, keys)
 
     @property
@@ -91,15 +97,23 @@ class EngineBed:
         """[s] the bed's clock now."""
         return self._clock()
 
-    def place(self, robots: Mapping[RobotKey, Sequence[float]], ball: Sequence[float] | None = None) -> None:
-        """Teleport robots (x, y, theta) at rest and the ball (x, y) at rest."""
+    def place(self, robots: Mapping[RobotKey, Sequence[float]], ball: Sequence[float] | None = None,
+              ball_velocity: Sequence[float] | None = None) -> None:
+        """Teleport robots (x, y, theta) at rest and the ball (x, y), at rest or moving at ``ball_velocity``."""
         poses = {}
         for key, pose in robots.items():
             if key not in self.robots:
                 raise ConfigError(f"robot {key} is not one of the bed's robots {list(self.robots)}")
             x, y, th = (float(v) for v in pose)
             poses[key] = (x, y, th)
-        self._place(poses, None if ball is None else (float(ball[0]), float(ball[1])))
+        if ball is None:
+            if ball_velocity is not None:
+                raise ConfigError("a ball velocity needs a ball position")
+            self._place(poses, None)
+        elif ball_velocity is None:
+            self._place(poses, (float(ball[0]), float(ball[1])))
+        else:
+            self._place(poses, (float(ball[0]), float(ball[1]), float(ball_velocity[0]), float(ball_velocity[1])))
 
     def step(self, commands: Sequence[RobotCommand] = ()) -> BedObservation:
         """One control step; only our robots' feedback and the delivered frames come back."""

@@ -28,6 +28,17 @@ def embedded_bed(*, engine: str = "mujoco", plant: str = "exact", plant_seed: in
 
     ``rng`` drives the engine's own noise (kick errors, vision noise, lost packets).
     """
+    sim, drawn = plant_engine(engine=engine, plant=plant, plant_seed=plant_seed, field=field, profile=profile,
+                              robots=robots, vision=vision, rng=rng)
+    bed = EngineBed(sim, name=engine, field=sim.field, robots=[s.key for s in sim.specs], control_dt=CONTROL_DT)
+    return bed, drawn
+
+
+def plant_engine(*, engine: str = "mujoco", plant: str = "exact", plant_seed: int | None = 0,
+                 field: str = "f180-2006", profile: str = "cmrd2006", robots: int = 3, vision: str = "realistic",
+                 rng: np.random.Generator):
+    """(engine, plant): the engine of ``embedded_bed`` itself, e.g. to serve it on the network
+    (``protocol.server.SimServer``) as a test bed for ``calibration.network``."""
     if isinstance(robots, bool) or not isinstance(robots, int) or not 2 <= robots <= 8:
         raise ConfigError(f"robots must be an integer in 2..8 (a pass needs two), got {robots!r}")
     fld = load_field(field)
@@ -40,5 +51,4 @@ def embedded_bed(*, engine: str = "mujoco", plant: str = "exact", plant_seed: in
         sim = make_engine(engine, cfg, drawn.specs(), rng)
     except ImportError as exc:
         raise ConfigError(f"engine {engine!r} is not available in this build ({exc}); rSim needs `make rsim`") from exc
-    bed = EngineBed(sim, name=engine, field=fld, robots=[s.key for s in nominal], control_dt=CONTROL_DT)
-    return bed, drawn
+    return sim, drawn

@@ -2,7 +2,8 @@
 
 The model is the AI's own (``sslcombo.world.response.RobotResponse``): a command sent at ``t``
 arrives ``command_delay`` later, the velocity moves by ``1 - exp(-period / time_constant)`` of the
-way to ``gain`` times the command (world frame at the robot's heading, within the profile's
+way to ``gain`` times the command (``period``: how long the command was held, from the send times;
+the bed's control step on an engine, a frame on a network bed) (world frame at the robot's heading, within the profile's
 speed, acceleration and braking limits, which a team knows and which are not fitted) and is held
 until the next command. The positions it predicts at the frames' capture times are fitted to the
 robot's detections as *displacements over ``LAG`` s* (the drive's own random error, a few per cent
@@ -57,17 +58,20 @@ class ResponseResult:
 def predicted_positions(data: StepData, limits: RobotResponse, delay: float, tau: float, gain: float,
                         p0: np.ndarray, theta: float) -> np.ndarray:
     """[m] (n, 2) positions at the detections' capture times under the response model."""
-    model = RobotResponse(time_constant=tau, command_delay=0.0, period=limits.period, max_speed=limits.max_speed,
-                          acceleration=limits.acceleration, braking=limits.braking)
     arrive = data.sends + delay
     k = len(arrive)
     vel = np.empty((k, 2))
     vx = vy = 0.0
-    respond = model.respond
-    for i, (f, l) in enumerate(data.commands.tolist()):
+    seg = np.diff(arrive, append=arrive[-1] + limits.period)
+    models: dict = {}  # one per command duration (to 1 ms): a network bed's steps are its frames, not all equal
+    for i, ((f, l), dt) in enumerate(zip(data.commands.tolist(), np.round(seg, 3).tolist())):
+        respond = models.get(dt)
+        if respond is None:
+            respond = models[dt] = RobotResponse(time_constant=tau, command_delay=0.0, period=dt if dt > 0 else limits.period,
+                                                 max_speed=limits.max_speed, acceleration=limits.acceleration,
+                                                 braking=limits.braking).respond
         vx, vy, _ = respond(vx, vy, 0.0, theta, gain * f, gain * l, 0.0)
         vel[i] = vx, vy
-    seg = np.diff(arrive, append=arrive[-1] + limits.period)
     cum = np.vstack([np.zeros(2), np.cumsum(vel * seg[:, None], axis=0)])  # position at arrive[i] - p0
     t = data.track.t
     i = np.searchsorted(arrive, t, side="right") - 1

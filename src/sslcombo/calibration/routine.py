@@ -115,17 +115,28 @@ class Driver:
         for _ in range(max(1, int(round(seconds / self.bed.control_dt)))):
             self.step(commands)
 
-    def kick_now(self, key, speed: float, hold=()) -> float | None:
-        """Send an IMMEDIATE kick (re-sent while no feedback says it fired); the fired step's end [s] or None."""
+    def late_steps(self) -> int:
+        """Control steps a bed's ``kicked`` may come after the kick (0 on an engine)."""
+        return int(math.ceil(self.bed.feedback_delay / self.bed.control_dt))
+
+    def kick_window(self, obs, key) -> tuple[float, float] | None:
+        """(t0, t1) [s] of the kick ``obs`` reports for robot ``key`` (its step, unless the bed knows better), or None."""
+        fb = obs.feedback.get(key)
+        if fb is None or not fb.kicked:
+            return None
+        return fb.kick_window or (obs.time - self.bed.control_dt, obs.time)
+
+    def kick_now(self, key, speed: float, hold=()) -> tuple[float, float] | None:
+        """Send an IMMEDIATE kick (re-sent while no feedback says it fired); when it fired [s] or None."""
         cmd = RobotCommand(key[0], key[1], kick_speed=speed, kick_mode=KickMode.IMMEDIATE)
         for _ in range(KICK_TRIES):
             obs = self.step([cmd, *hold])
-            for _ in range(4):
-                if obs.feedback.get(key) is not None and obs.feedback[key].kicked:
-                    return obs.time
+            for _ in range(4 + self.late_steps()):
+                if (w := self.kick_window(obs, key)) is not None:
+                    return w
                 obs = self.step(list(hold))
-            if obs.feedback.get(key) is not None and obs.feedback[key].kicked:
-                return obs.time
+            if (w := self.kick_window(obs, key)) is not None:
+                return w
         return None
 
     def watch_ball(self, since: float, area: Area, limit: float, slow: float | None, hold=()) -> float:
@@ -306,15 +317,15 @@ def run_kicks(drv: Driver, area: Area, profile: RobotProfile, plan: Plan, report
         t_place = bed.time
         drv.wait(REST + drv.delay)
         t_send = bed.time
-        t_fb = drv.kick_now(key, speed)
-        if t_fb is not None:
+        fired = drv.kick_now(key, speed)
+        if fired is not None:
+            t_fb = fired[1]
             t_end = drv.watch_ball(t_fb, area, 4.0, plan.slow_cut)
             rest = drv.log.ball(t_place + 0.05, t_send)
             track = drv.log.ball(t_place + 0.05, t_end)
             if len(rest) >= 3:
-                out.append(KickData(key, speed, np.median(rest.xy, axis=0),
-                                    (t_fb - bed.control_dt - 0.001, t_fb + 0.001), pose[2],
-                                    until_slow(track, t_fb, plan.slow_cut)))
+                out.append(KickData(key, speed, np.median(rest.xy, axis=0), (fired[0] - 0.001, t_fb + 0.001),
+                                    pose[2], until_slow(track, t_fb, plan.slow_cut)))
         report("kicks", i + 1, len(trials))
 
 
@@ -376,43 +387,41 @@ def run_redirects(drv: Driver, area: Area, profile: RobotProfile, plan: Plan, re
         arm = RobotCommand(robot[0], robot[1], kick_speed=min(c_r, profile.max_kick_speed), kick_mode=KickMode.ON_CONTACT)
         drv.wait(REST + drv.delay, [arm])
         t_send = bed.time
-        t_pass = drv.kick_now(passer, c_p, hold=[arm])
-        t_kick = None
-        if t_pass is not None:
-            t_kick = _await_kick(drv, robot, arm, t_pass + float(ball.time_to_distance(launch, distance + 0.5)) + 0.5)
-        if t_kick is None:
-            missed.append("no pass" if t_pass is None else "no kick")
+        passed = drv.kick_now(passer, c_p, hold=[arm])
+        kicked = None
+        if passed is not None:
+            kicked = _await_kick(drv, robot, arm, passed[1] + float(ball.time_to_distance(launch, distance + 0.5)) + 0.5)
+        if kicked is None:
+            missed.append("no pass" if passed is None else "no kick")
             report("redirects", i + 1, len(order))
             continue
-        t_end = drv.watch_ball(t_kick, area, watch, None)
-        pose_track = drv.log.robot(robot, t_place + 0.05, t_kick - 0.1)
+        t_end = drv.watch_ball(kicked[1], area, watch, None)
+        pose_track = drv.log.robot(robot, t_place + 0.05, kicked[1] - 0.1)
         rest = drv.log.ball(t_place + 0.05, t_send)
         if len(pose_track) < 3 or len(rest) < 3:
             missed.append("not seen")
             continue
         th = math.atan2(float(np.mean(np.sin(pose_track.theta))), float(np.mean(np.cos(pose_track.theta))))
         xy = np.median(pose_track.xy, axis=0)
-        pass_kick = KickData(passer, c_p, np.median(rest.xy, axis=0), (t_pass - bed.control_dt - 0.001, t_pass + 0.001),
-                             lay.passer[2], drv.log.ball(t_place + 0.05, t_kick - bed.control_dt - 0.01))
-        out.append(fit_redirect.RedirectData(passer, robot, c_r, kick, (float(xy[0]), float(xy[1]), th),
-                                             (t_kick - bed.control_dt, t_kick), pass_kick,
-                                             drv.log.ball(t_kick - bed.control_dt - 0.01, t_end), face))
+        pass_kick = KickData(passer, c_p, np.median(rest.xy, axis=0), (passed[0] - 0.001, passed[1] + 0.001),
+                             lay.passer[2], drv.log.ball(t_place + 0.05, kicked[0] - 0.01))
+        out.append(fit_redirect.RedirectData(passer, robot, c_r, kick, (float(xy[0]), float(xy[1]), th), kicked,
+                                             pass_kick, drv.log.ball(kicked[0] - 0.01, t_end), face))
         report("redirects", i + 1, len(order))
 
 
-def _await_kick(drv: Driver, robot, arm, deadline: float) -> float | None:
-    """Hold ``robot`` armed until its kicker fires (the step's end [s]) or it touches the ball without kicking."""
+def _await_kick(drv: Driver, robot, arm, deadline: float) -> tuple[float, float] | None:
+    """Hold ``robot`` armed until its kicker fires (when [s]) or it touches the ball without kicking."""
     while drv.bed.time < deadline:
         obs = drv.step([arm])
+        if (w := drv.kick_window(obs, robot)) is not None:
+            return w
         fb = obs.feedback.get(robot)
-        if fb is not None and fb.kicked:
-            return obs.time
         if fb is not None and fb.ball_contact:
-            for _ in range(2):  # a delayed kicker fires a few ms after the sensor
+            for _ in range(2 + drv.late_steps()):  # a delayed kicker fires a few ms after the sensor
                 obs = drv.step([])
-                fb = obs.feedback.get(robot)
-                if fb is not None and fb.kicked:
-                    return obs.time
+                if (w := drv.kick_window(obs, robot)) is not None:
+                    return w
             return None
     return None
 

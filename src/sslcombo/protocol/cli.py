@@ -37,6 +37,11 @@ def sim() -> None:
               help="With --scenario: who drives the yellow opponents.")
 @click.option("--episode", is_flag=True, help="With --scenario: stop when the episode ends and print its result as JSON.")
 @click.option("--seed", default=0, show_default=True, help="Seed of the simulator (noise, kick errors, jitter).")
+@click.option("--plant", type=click.Choice(["exact", "varied", "grsim-like", "rsim-like", "latency"]), default="exact",
+              show_default=True, help="Without --scenario: the hidden plant the simulator runs on, drawn around the "
+              "nominal models (a test bed for `sslcombo calibrate --target sslcombo`).")
+@click.option("--plant-seed", default=0, show_default=True, type=click.IntRange(min=0),
+              help="Which plant of --plant (the same seed and robots give the same plant as `calibrate --plant`).")
 @click.option("--speed", default=1.0, show_default=True, help="Simulated seconds per wall second.")
 @click.option("--fast", is_flag=True, help="As fast as possible (with --lockstep: as fast as the teams answer).")
 @click.option("--lockstep", multiple=True, type=click.Choice(["blue", "yellow"]),
@@ -58,7 +63,8 @@ def sim() -> None:
 @click.option("--unix-time", is_flag=True, help="Vision timestamps in unix time instead of simulation time.")
 @click.option("--status-every", default=5.0, show_default=True, help="[s] Status line interval (0: never).")
 @click.option("--log-level", default="info", show_default=True, type=click.Choice(["debug", "info", "warning"]))
-def serve(field_name, vision_name, profile, n_blue, n_yellow, scenario, opponents, episode, seed, speed, fast,
+def serve(field_name, vision_name, profile, n_blue, n_yellow, scenario, opponents, episode, seed, plant, plant_seed,
+          speed, fast,
           lockstep, lockstep_timeout, bind, allow_remote, vision_to, vision_interface, control_port, blue_port,
           yellow_port, grsim_port, no_grsim, tournament, duration, unix_time, status_every, log_level):
     """Run the embedded simulator as a standard SSL simulator on the league's ports."""
@@ -86,10 +92,17 @@ def serve(field_name, vision_name, profile, n_blue, n_yellow, scenario, opponent
                 raise click.UsageError("--episode needs --scenario")
             import numpy as np
 
+            from ..geometry.field import load_field
+            from ..profiles import load_vision_profile
             from ..sim import SimConfig, Simulator, robot_specs
+            from ..sim.plant import draw_plant, load_plant_profile
+            from ..world.ball_model import load_ball
 
-            sim_ = Simulator(SimConfig.from_names(field_name, vision_name), robot_specs(profile, n_blue, n_yellow),
-                             np.random.default_rng(seed))
+            drawn = draw_plant(load_plant_profile(plant), None if plant == "exact" else plant_seed, ball=load_ball(),
+                               vision=load_vision_profile(vision_name), robots=robot_specs(profile, n_blue, n_yellow))
+            cfg_sim = SimConfig(field=load_field(field_name), vision=drawn.vision, ball=drawn.ball,
+                                redirect=drawn.redirect, kick_keeps_spin=drawn.kick_keeps_spin)
+            sim_ = Simulator(cfg_sim, drawn.specs(), np.random.default_rng(seed))
             controllers, referee, on_step = {}, None, None
         with SimServer(sim_, cfg, controllers=controllers, on_step=on_step) as server:
             where = ", ".join(str(t) for t in targets)

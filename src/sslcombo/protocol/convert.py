@@ -504,3 +504,24 @@ def teleports_to_simulator_command(teleports: Sequence[Teleport]):
             if t.present is not None:
                 r.present = t.present
     return cmd
+
+
+def teleports_to_grsim(teleports: Sequence[Teleport]):
+    """Teleports (vision frame, SI) as a ``grSim_Packet`` with a ``replacement`` (robot ``dir`` in
+    degrees; grSim's robot replacement has no velocity and needs every coordinate)."""
+    pkt = grsim_pb.grSim_Packet()
+    rep = pkt.replacement
+    for t in teleports:
+        if t.target == "ball":
+            if t.x is None or t.y is None:
+                raise InputError("a grSim ball replacement needs both x and y")
+            rep.ball.x, rep.ball.y, rep.ball.vx, rep.ball.vy = t.x, t.y, t.vx, t.vy
+        else:
+            if t.x is None or t.y is None or t.theta is None:
+                raise InputError(f"a grSim replacement of {t.team} {t.robot_id} needs x, y and theta")
+            if t.vx or t.vy:
+                raise InputError(f"grSim cannot give a replaced robot a velocity ({t.team} {t.robot_id}: "
+                                 f"({t.vx:g}, {t.vy:g}) m/s); expected 0")
+            rep.robots.add(x=t.x, y=t.y, dir=math.degrees(t.theta), id=t.robot_id, yellowteam=t.team == "yellow",
+                           turnon=True if t.present is None else t.present)
+    return pkt

@@ -1,14 +1,22 @@
 """``SimServer``: the embedded simulator behind the league's network protocols.
 
 It publishes SSL vision (``SSL_WrapperPacket`` with detection, and geometry with the two-phase
-ball model every ``geometry_every`` packets) to the vision targets; it accepts ``RobotControl``
+ball model every ``geometry_every`` packets) to the vision targets, each frame with the time it
+goes out as its ``t_sent`` (the end of the control step that delivered it); it accepts ``RobotControl``
 on the blue and yellow ports and grSim's legacy ``grSim_Packet`` on the grSim port, and
 ``SimulatorCommand`` (teleports, simulation speed) on the control port, and answers each with a
 ``RobotControlResponse`` / ``SimulatorResponse`` to the sender.
 
 Commands stay in force for ``command_hold`` seconds of simulation time (as real simulators
 keep the last command), except a kick: once the robot has kicked, the kick is cleared until a
-new packet arms it again. Teams run by the server itself (``controllers``, e.g. scripted
+new packet arms it again. An armed kicker fires as grSim's and ER-Force's do: at once if the ball
+lies at its face (``KickMode.IMMEDIATE``), else when the ball comes into it (``ON_CONTACT``).
+The teleports of one packet are applied together (checked against each other's new poses, as
+``Simulator.arrange`` does); if they do not fit together, one by one, each answered.
+
+The geometry packet carries the *nominal* ball model (``geometry_ball``, default the packaged
+ball the AI assumes), as a real ssl-vision publishes what its operators configured: never the
+plant's true ball, which would hand a networked AI the truth. Teams run by the server itself (``controllers``, e.g. scripted
 opponents) do not take commands from the network.
 
 Timing: real time by default, ``speed`` times faster, ``math.inf`` as fast as possible; or in
@@ -26,7 +34,8 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 
 from ..errors import ConfigError, InputError
-from ..frames import TEAMS, RobotCommand
+from ..frames import TEAMS, KickMode, RobotCommand
+from ..world.ball_model import TwoPhaseBall, load_ball
 from . import convert, inbound
 from .packets import DropCounter
 from .ports import LOOPBACK, SIM_VISION_PORT, VISION_GROUP, Endpoint, SimulatorPorts, check_bind
@@ -39,6 +48,8 @@ from .transport import UdpReceiver, UdpSender, wait_readable
 log = logging.getLogger("sslcombo.protocol")
 
 LOCKSTEP_GIVE_UP = 3  #: answers a lockstep team may miss in a row before the server stops waiting for it
+AT_FACE = 0.01  #: [m] an armed kicker fires at once when the ball's surface is this close in front of its face ...
+AT_FACE_SPEED = 0.5  #: [m/s] ... and the ball moves slower than this (a faster one is kicked as it comes in)
 
 #: a team the server runs itself: observation (None before the first step) -> commands
 Controller = Callable[[object], Sequence[RobotCommand]]
@@ -123,11 +134,12 @@ class SimServer:
 
     ``controllers``: team -> function(observation) -> commands, for teams run in this process.
     ``on_step``: called with each observation (e.g. an episode referee); return True to stop.
+    ``geometry_ball``: the ball model the geometry packet publishes (default: the nominal one).
     """
 
     def __init__(self, sim, config: ServerConfig = ServerConfig(), *,
                  controllers: Mapping[str, Controller] | None = None,
-                 on_step: Callable[[object], bool] | None = None):
+                 on_step: Callable[[object], bool] | None = None, geometry_ball: TwoPhaseBall | None = None):
         self.sim = sim
         self.config = config
         self.controllers = dict(controllers or {})
@@ -161,10 +173,10 @@ class SimServer:
         except BaseException:
             self.close()
             raise
-        fld, ball = sim.field, sim.config.ball
         radius = max((s.profile.radius for s in sim.specs), default=0.09)
-        self._geometry = convert.field_to_geometry(fld, ball, robot_radius=radius)
+        self._geometry = convert.field_to_geometry(sim.field, geometry_ball or load_ball(), robot_radius=radius)
         self._kick_max = {s.key: s.profile.max_kick_speed for s in sim.specs}
+        self._front = {s.key: (s.profile.kicker_offset, s.profile.radius) for s in sim.specs}
 
     @property
     def published(self) -> int:
@@ -177,6 +189,20 @@ class SimServer:
         return self._sockets[name].port
 
     # -- inputs -----------------------------------------------------------------------------
+    def _ball_at_face(self, key) -> bool:
+        """The ball lies (slowly) in front of robot ``key``'s kicker face, within ``AT_FACE``."""
+        obs = self._last_obs
+        truth = obs.truth if obs is not None else self.sim.truth()
+        r = truth.robots[key]
+        offset, radius = self._front[key]
+        c, s = math.cos(float(r.theta)), math.sin(float(r.theta))
+        dx, dy = float(truth.ball_pos[0] - r.pos[0]), float(truth.ball_pos[1] - r.pos[1])
+        ahead, side = c * dx + s * dy, -s * dx + c * dy
+        gap = ahead - offset - self.sim.config.ball.radius
+        half_face = math.sqrt(max(radius * radius - offset * offset, 0.0))
+        return (abs(side) <= half_face and -0.005 < gap <= AT_FACE
+                and math.hypot(*(float(v) for v in truth.ball_vel)) < AT_FACE_SPEED)
+
     def _truth_theta(self, key) -> float:
         obs = self._last_obs
         truth = obs.truth if obs is not None else self.sim.truth()
@@ -258,6 +284,40 @@ class SimServer:
         self._reply(self._sockets["control"], control_pb.SimulatorResponse(errors=errors), sender)
 
     def _apply_teleports(self, teleports, notes: list) -> None:
+        """All of a packet's teleports together if they fit (``arrange``), else one by one."""
+        if not teleports:
+            return
+        if len(teleports) > 1 and self._arrange_together(teleports):
+            self._last_obs = None
+            return
+        self._apply_one_by_one(teleports, notes)
+
+    def _arrange_together(self, teleports) -> bool:
+        sim = self.sim
+        truth = sim.truth()
+        robots, ball = {}, None
+        for t in teleports:
+            if t.target == "ball":
+                cur = truth.ball_pos
+                ball = (t.x if t.x is not None else float(cur[0]), t.y if t.y is not None else float(cur[1]), t.vx, t.vy)
+                continue
+            key = (t.team, t.robot_id)
+            if key not in sim.index or t.present is False or key in robots:
+                return False
+            rt = truth.robots[key]
+            robots[key] = (t.x if t.x is not None else float(rt.pos[0]), t.y if t.y is not None else float(rt.pos[1]),
+                           t.theta if t.theta is not None else float(rt.theta), t.vx, t.vy)
+        try:
+            sim.arrange(robots, ball=ball)
+        except InputError:
+            return False
+        for key in robots:
+            self._held.pop(key, None)
+        for _ in teleports:
+            self.counter.accept("teleport")
+        return True
+
+    def _apply_one_by_one(self, teleports, notes: list) -> None:
         sim = self.sim
         for t in teleports:
             try:
@@ -284,8 +344,7 @@ class SimServer:
             except InputError as exc:
                 self.counter.drop("bad_value", f"(teleport rejected: {exc})")
                 notes.append(("bad_value", f"teleport rejected: {exc}"))
-        if teleports:
-            self._last_obs = None
+        self._last_obs = None
 
     def _reply(self, sock: UdpReceiver, msg, sender) -> None:
         try:
@@ -322,7 +381,8 @@ class SimServer:
             cmd = held.cmd
             if cmd.kick_speed > self._kick_max[key]:
                 cmd = replace(cmd, kick_speed=self._kick_max[key])
-            out.append(cmd.to_command(key[0], self._truth_theta(key)))
+            mode = KickMode.IMMEDIATE if cmd.kick_speed > 0 and self._ball_at_face(key) else KickMode.ON_CONTACT
+            out.append(cmd.to_command(key[0], self._truth_theta(key), mode))
         for team, ctl in self.controllers.items():
             for c in ctl(self._last_obs):
                 if c.team == team:
@@ -344,6 +404,8 @@ class SimServer:
 
     def publish(self, frame) -> None:
         """Send one vision frame (with the geometry every ``geometry_every`` packets)."""
+        if frame.t_sent < self.sim.time:  # it goes out now, at the end of the control step that delivered it
+            frame = replace(frame, t_sent=float(self.sim.time))
         w = wrapper_pb.SSL_WrapperPacket()
         w.detection.CopyFrom(convert.frame_to_detection(frame, self.config.time_offset))
         if self._frames_sent % self.config.geometry_every == 0:
