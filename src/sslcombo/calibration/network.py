@@ -106,8 +106,10 @@ class NetworkBed:
         team = self.team
         self._wait_geometry(timeout)
         delays, stamps, seen = [], [], set()
-        for _ in range(PROBE_FRAMES):
+        patience, self.step_timeout = self.step_timeout, max(self.step_timeout, timeout)  # a first step may compile
+        for k in range(PROBE_FRAMES):
             obs = self.step()
+            self.step_timeout = patience
             for f in obs.frames:
                 delays.append(f.t_sent - f.t_capture)
                 stamps.append(f.t_capture)
