@@ -221,6 +221,12 @@ class Adaptation:
             robots[r] = replace(old, kick_gain=self.gain(r))
         return Actuation(robots, max_kick_speed=max_kick_speed, max_speed=max_speed)
 
+    def adapted(self, beliefs, *, max_kick_speed: float, max_speed: float):
+        """``beliefs`` (a ``calibration.beliefs.Beliefs``) with what was learnt: the redirect law, the
+        ball once fitted, the kicker gains (what an episode's AI is built from)."""
+        return replace(beliefs, redirect=self.redirect(), ball=self.ball_model(beliefs.ball),
+                       actuation=self.actuation(beliefs.actuation, max_kick_speed=max_kick_speed, max_speed=max_speed))
+
     def summary(self) -> dict:
         """What was learnt, with 1-sigma uncertainties (for result files and the viewer)."""
         sd = np.sqrt(np.diag(self.cov))

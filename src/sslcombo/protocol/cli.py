@@ -145,6 +145,13 @@ def serve(field_name, vision_name, profile, n_blue, n_yellow, scenario, opponent
 @click.option("--calibration", "calibration_file", default=None, type=click.Path(dir_okay=False),
               help="What our AI believes about its ball, kickers, redirects and robots: a calibration file "
                    "(sslcombo calibrate) [default: the nominal models].")
+@click.option("--adapt", "adapt_file", default=None, type=click.Path(dir_okay=False),
+              help="Learn from every kick seen in play (online adaptation) and keep what was learnt in this file "
+                   "(JSON, the store of `run --adapt`; read at start, written at each episode's end, on exit and "
+                   "every 10 s). An episode ends when the referee stops play.")
+@click.option("--adapt-bed", default=None,
+              help="Name of this test bed in the --adapt file (one memory per field, ball and robots). "
+                   "[default: the target, e.g. grsim]")
 @click.option("--speed-limit", default=None, type=float, help="[m/s] Cap on our robots' speed.")
 @click.option("--seed", default=0, show_default=True, help="Seed of the AI's own draws (the positioning search's "
               "candidates), as the embedded runner's AI in an episode of this seed.")
@@ -155,10 +162,10 @@ def serve(field_name, vision_name, profile, n_blue, n_yellow, scenario, opponent
 @click.option("--status-every", default=5.0, show_default=True, help="[s] Status line interval (0: never).")
 @click.option("--log-level", default="info", show_default=True, type=click.Choice(["debug", "info", "warning"]))
 def ai(team, target, protocol, vision, referee, no_referee, interfaces, sim_host, control_port, blue_port,
-       yellow_port, grsim_port, side, field_name, scenario, profile, calibration_file, speed_limit, seed,
-       duration, idle_timeout, start_timeout, report, status_every, log_level):
+       yellow_port, grsim_port, side, field_name, scenario, profile, calibration_file, adapt_file, adapt_bed,
+       speed_limit, seed, duration, idle_timeout, start_timeout, report, status_every, log_level):
     """Run our AI as one team against a simulator (ours, grSim or the ER-Force simulator)."""
-    from .team_process import AiConfig, TeamProcess, print_report, team_ai_factory, team_beliefs
+    from .team_process import AiConfig, TeamProcess, print_report, team_adaptation, team_ai_factory, team_beliefs
 
     _logging(log_level)
     preset = TARGETS[target]
@@ -184,14 +191,23 @@ def ai(team, target, protocol, vision, referee, no_referee, interfaces, sim_host
 
             cal = load_calibration(calibration_file)
         beliefs = team_beliefs(team, profile, speed_limit, scen, cal)
+        adapt = team_adaptation(adapt_file, adapt_bed or target, team, profile, speed_limit, scen, beliefs) \
+            if adapt_file else None
         proc = TeamProcess(cfg, team_ai_factory(team, profile, speed_limit, scen, seed=seed), beliefs,
-                           on_report=print_report if report else None)
+                           on_report=print_report if report else None, adapt=adapt)
     except SslComboError as exc:
         raise click.ClickException(str(exc)) from None
     try:
         if report:
             click.echo(json.dumps({"ready": True, "vision_port": proc.vision_port}))
             sys.stdout.flush()
-        proc.run()
+        summary = proc.run()
     finally:
         proc.close()
+    if "adapt" in summary:
+        a = summary["adapt"]
+        learnt = a["learnt"] or {}
+        click.echo(f"adaptation: bed {a['bed']!r} in {a['file']}: {a['kicks']} kicks learnt this run "
+                   f"({a['rejected']} rejected), {learnt.get('accepted', 0)} in all; normal "
+                   f"{learnt.get('normal_damping', [0])[0]:.3f}, tangential {learnt.get('tangential_keep', [0])[0]:.3f}",
+                   err=True)

@@ -70,19 +70,21 @@ def scenario_server_parts(scenario, seed: int, opponents_in_server: bool = True,
 
 
 def _ai_main(conn, scenario, seed: int, calibration, protocol: str, sim_host: str, blue_port: int, grsim_port: int,
-             idle_timeout: float) -> None:
+             idle_timeout: float, adapt: tuple[str, str] | None = None) -> None:
     """Body of the AI process: a TeamProcess for blue (believing ``calibration``, or the nominal
-    models, and drawing as the embedded runner's AI of episode ``seed``), reporting through ``conn``."""
-    from .team_process import AiConfig, TeamProcess, team_ai_factory, team_beliefs
+    models, and drawing as the embedded runner's AI of episode ``seed``; learning into
+    ``adapt`` = (file, bed) if given), reporting through ``conn``."""
+    from .team_process import AiConfig, TeamProcess, team_adaptation, team_ai_factory, team_beliefs
 
     logging.basicConfig(level=logging.WARNING)
     cfg = AiConfig(team="blue", protocol=protocol, vision=Endpoint(LOOPBACK, 0), referee=None,
                    simulator=SimulatorPorts(sim_host, 0, blue_port, 0, grsim_port), field_name=scenario.field_name,
                    idle_timeout=idle_timeout, start_timeout=60.0, status_every=0)
     try:
-        proc = TeamProcess(cfg, team_ai_factory("blue", scenario=scenario, seed=seed),
-                           team_beliefs("blue", scenario=scenario, calibration=calibration),
-                           on_report=lambda r: conn.send(("report", r)))
+        beliefs = team_beliefs("blue", scenario=scenario, calibration=calibration)
+        learner = team_adaptation(*adapt, "blue", scenario=scenario, beliefs=beliefs) if adapt else None
+        proc = TeamProcess(cfg, team_ai_factory("blue", scenario=scenario, seed=seed), beliefs,
+                           on_report=lambda r: conn.send(("report", r)), adapt=learner)
     except Exception as exc:  # report it instead of dying silently
         conn.send(("error", f"{type(exc).__name__}: {exc}"))
         return
@@ -100,7 +102,7 @@ def _ai_main(conn, scenario, seed: int, calibration, protocol: str, sim_host: st
 
 
 def run_episode_over_udp(scenario, seed: int, *, protocol: str = "simulation", lockstep: bool = True,
-                         wall_timeout: float | None = None, plant_seed: int | None = None):
+                         wall_timeout: float | None = None, plant_seed: int | None = None, adapt=None):
     """Run one episode of ``scenario`` with ``seed`` (on plant ``plant_seed``, default ``seed``)
     through ``SimServer`` and an AI process over UDP; the AI believes what the embedded runner's
     would (``runner.episode.scenario_calibration``: the nominal models, or the scenario's calibration).
@@ -108,12 +110,20 @@ def run_episode_over_udp(scenario, seed: int, *, protocol: str = "simulation", l
     Returns ``sslcombo.runner.episode.EpisodeResult`` (without a recording); its ``metrics``
     also hold ``"transport"``: the server's and the AI's packet counters, and the number of steps
     the server took without the AI's answer (``lockstep_timeouts``; 0 in a reproducible run).
+    ``adapt`` (a file): the AI learns from its kicks into it (``sslcombo ai --adapt``), on the bed
+    the embedded runner's ``--adapt`` names (``adapt.store.bed_key``); ``metrics["adapt"]`` is its summary.
     """
     from ..runner.episode import EpisodeResult, scenario_calibration
 
     s = _scenario(scenario)
     sim, controllers, referee = scenario_server_parts(s, seed, plant_seed=plant_seed)
     cal = scenario_calibration(s, int(seed) if plant_seed is None else plant_seed)
+    learn = None
+    if adapt is not None:
+        from ..adapt.store import bed_key
+
+        learn = (str(adapt), bed_key(s.engine, s.plant, None if s.plant == "exact" else
+                                     (int(seed) if plant_seed is None else plant_seed)))
     cfg = ServerConfig(ports=SimulatorPorts(LOOPBACK, 0, 0, 0, 0), vision_targets=(), speed=math.inf,
                        lockstep=("blue",) if lockstep else (), lockstep_timeout=LOCKSTEP_TIMEOUT, status_every=0)
     ctx = multiprocessing.get_context("spawn")
@@ -121,7 +131,8 @@ def run_episode_over_udp(scenario, seed: int, *, protocol: str = "simulation", l
     ai_summary: dict = {}
     with SimServer(sim, cfg, controllers=controllers) as server:
         proc = ctx.Process(target=_ai_main, name="sslcombo-ai", daemon=True,
-                           args=(child, s, int(seed), cal, protocol, LOOPBACK, server.port("blue"), server.port("grsim"), 2.0))
+                           args=(child, s, int(seed), cal, protocol, LOOPBACK, server.port("blue"), server.port("grsim"), 2.0,
+                                 learn))
         proc.start()
         child.close()
         try:
@@ -145,6 +156,8 @@ def run_episode_over_udp(scenario, seed: int, *, protocol: str = "simulation", l
         finally:
             ai_summary = _stop(parent, proc)
     metrics = referee.summary()
+    if "adapt" in ai_summary:
+        metrics["adapt"] = ai_summary.pop("adapt")
     metrics["transport"] = {"server": server_counts, "ai": ai_summary}
     return EpisodeResult(referee.outcome, referee.failure, referee.play or s.play, float(referee.end_time),
                          tuple(referee.events), metrics, None, s.name, int(seed))

@@ -17,7 +17,9 @@ actuation) is built as the embedded runner builds it (``team_beliefs``, from the
 and, with ``--calibration``, from what was measured); the world model runs with the robot
 response model. The field and ball model come from the geometry packet when one arrives, also
 with a field preset (``--field``, ``--scenario``), which is then only the fallback; a measured
-ball is kept over the packet's. Before the first frame the AI is warmed up (``warm_up``) so
+ball is kept over the packet's. With ``adapt`` (``team_adapt.TeamAdaptation``, ``--adapt FILE``)
+the AI learns from its kicks as the embedded runner does, and is rebuilt on what it learnt at each
+new episode. Before the first frame the AI is warmed up (``warm_up``) so
 that no kernel compiles during play, and ``KickGate`` lets out at most one kick command per
 robot per vision frame.
 """
@@ -81,12 +83,17 @@ class TeamProcess:
     change, before the commands of that tick are sent."""
 
     def __init__(self, config: AiConfig, brain_factory: BrainFactory, beliefs: Beliefs | None = None,
-                 on_report: Callable[[dict], None] | None = None):
+                 on_report: Callable[[dict], None] | None = None, adapt=None):
         self.config = config
         self.on_report = on_report
         self.brain_factory = brain_factory
-        #: what the AI believes before the geometry packet (default: the nominal ball, no response model)
-        self.beliefs = beliefs or Beliefs(load_ball(), RedirectModel(), None, None)
+        #: what the AI believes before it learnt anything (default: the nominal ball, no response model)
+        self.base_beliefs = beliefs or Beliefs(load_ball(), RedirectModel(), None, None)
+        #: online adaptation (``team_adapt.TeamAdaptation``), None: off
+        self.adapt = adapt
+        #: what the AI believes in this episode (before the geometry packet's ball)
+        self.beliefs = adapt.beliefs(self.base_beliefs) if adapt is not None else self.base_beliefs
+        self._played = False  #: the AI played in this episode (an adapting AI's episode ends when play stops)
         self.ball = self.beliefs.ball  #: the ball model in use
         self.input = VisionInput(config.team, config.vision, config.referee, interfaces=config.interfaces,
                                  side_mode=config.side)
@@ -200,13 +207,16 @@ class TeamProcess:
         if self._geometry_changed():
             log.info("the geometry packet changed the field or the ball: the world model starts afresh")
             self.setup()
+        ref = self.input.referee
+        halted = ref is not None and ref.halted
+        if self.adapt is not None and halted == self._played:  # play stopped, or resumed: an episode boundary
+            self._episode_boundary(starting=not halted)
         for f in frames:
             self.world.update(f)
         now = max(f.t_sent for f in frames)
         self.world_time = now
         state = self.world.state(now)
-        ref = self.input.referee
-        if ref is not None and ref.halted:
+        if halted:
             commands = meant = self._stop_all(state)
         else:
             out = self.brain.tick(state)
@@ -217,7 +227,24 @@ class TeamProcess:
         commands = self.kicks.filter(commands, max(f.t_capture for f in frames))
         self.output.send(commands, timestamp=now)
         self.world.command_sent(meant, now)
+        if self.adapt is not None and not halted:
+            self.adapt.tick(state, self.world.ball_detections, commands)
         self.ticks += 1
+
+    def _episode_boundary(self, starting: bool) -> None:
+        """An adapting AI: play stopped (the episode's kicks are learnt and saved), or it resumes
+        (the AI is rebuilt on what was learnt, as the embedded runner does between trials)."""
+        if not starting:
+            self.adapt.end_episode(self.world.ball_detections)
+            self._played = False
+            return
+        if self.adapt.observer is None:  # a new episode after one that ended
+            self.beliefs = self.adapt.beliefs(self.base_beliefs)
+            self.setup()
+            for_log = self.adapt.state.summary()
+            log.info("new episode: the AI believes normal %.3f, tangential %.3f (%d kicks learnt)",
+                     for_log["normal_damping"][0], for_log["tangential_keep"][0], for_log["accepted"])
+        self._played = True
 
     def status_line(self) -> str:
         return (f"{self.config.team} AI: {self.frames} frames, {self.ticks} ticks; {self.input.counter.line()}; "
@@ -261,9 +288,15 @@ class TeamProcess:
                     log.info(self.status_line())
         except KeyboardInterrupt:
             pass
+        finally:
+            if self.adapt is not None and self.world is not None:
+                self.adapt.end_episode(self.world.ball_detections)  # on exit: learnt and saved
         log.info(self.status_line())
-        return {"frames": self.frames, "ticks": self.ticks, "input": self.input.counter.as_dict(),
-                "replies": self.output.counter.as_dict(), "kicks_held": self.kicks.stripped, "hellos": self.hellos}
+        out = {"frames": self.frames, "ticks": self.ticks, "input": self.input.counter.as_dict(),
+               "replies": self.output.counter.as_dict(), "kicks_held": self.kicks.stripped, "hellos": self.hellos}
+        if self.adapt is not None:
+            out["adapt"] = self.adapt.summary()
+        return out
 
     def close(self) -> None:
         self.input.close()
@@ -324,3 +357,17 @@ def team_ai_factory(team: str, profile_name: str = "modern", speed_limit: float 
                            rng=episode_rngs(seed)[2])
 
     return make
+
+
+def team_adaptation(path, bed: str, team: str, profile_name: str = "modern", speed_limit: float | None = None,
+                    scenario=None, beliefs: Beliefs | None = None):
+    """The ``team_adapt.TeamAdaptation`` of ``sslcombo ai --adapt FILE`` for bed ``bed`` (the scenario's
+    robots, else those it sees), with our profile's kicker and limits."""
+    from ..runner.setup import ROLE_IDS
+    from .team_adapt import TeamAdaptation
+
+    ours = _our_profile(profile_name, speed_limit, scenario)
+    ball = (beliefs or Beliefs(load_ball(), RedirectModel(), None, None)).ball
+    robots = tuple(sorted(ROLE_IDS[r] for r in scenario.attackers)) if scenario is not None else ()
+    return TeamAdaptation(str(path), str(bed), robots, ours.kicker_offset + ball.radius, ours.max_kick_speed,
+                          ours.max_speed, team=team)

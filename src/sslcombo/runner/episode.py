@@ -133,9 +133,7 @@ def build(s: Scenario, seed: int, plant_seed: int | None = None, learner=None, a
 
         if adapt is True:
             adapt = Adaptation.from_beliefs(beliefs.redirect, beliefs.actuation, [ROLE_IDS[r] for r in sorted(s.attackers)])
-        beliefs = replace(beliefs, redirect=adapt.redirect(), ball=adapt.ball_model(beliefs.ball),
-                          actuation=adapt.actuation(beliefs.actuation, max_kick_speed=ours.max_kick_speed,
-                                                    max_speed=ours.max_speed))
+        beliefs = adapt.adapted(beliefs, max_kick_speed=ours.max_kick_speed, max_speed=ours.max_speed)
         observer = KickObserver(beliefs.ball, ours.kicker_offset + beliefs.ball.radius, team="blue")
     else:
         adapt = None
