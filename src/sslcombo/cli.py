@@ -22,7 +22,7 @@ SUBCOMMANDS = {
     "episode": ("sslcombo.runner.cli:episode", "Run one episode of a scenario and save its recording."),
     "sim": ("sslcombo.protocol.cli:sim", "The embedded simulator as a standard SSL simulator."),
     "ai": ("sslcombo.protocol.cli:ai", "Our AI as a standalone team process on the SSL protocols."),
-    "calibrate": ("sslcombo.calibration.cli:calibrate", "Measure a test bed's ball, kickers, redirect and robots."),
+    "calibrate": ("sslcombo.protocol.calibrate_cli:calibrate", "Measure a test bed's ball, kickers, redirect and robots."),
     "view": ("sslcombo.viewer.cli:view", "Start the web viewer."),
     "gym": ("sslcombo.gym.cli:gym", "Gymnasium environments: evaluate policies on them, train one."),
 }

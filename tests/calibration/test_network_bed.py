@@ -24,7 +24,7 @@ from sslcombo.calibration.fit_redirect import measure
 from sslcombo.calibration.fit_response import fit_response
 from sslcombo.calibration.layout import area_of, kick_lane, parked
 from sslcombo.calibration.model import KickerFit
-from sslcombo.calibration.network import NetworkBed
+from sslcombo.protocol.network_bed import NetworkBed
 from sslcombo.calibration.routine import BALL_RADIUS, Driver, Plan, run_kicks, run_redirects, run_steps, vision_fit
 from sslcombo.errors import ConfigError
 from sslcombo.profiles import load_robot_profile

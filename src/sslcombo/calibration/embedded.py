@@ -38,7 +38,7 @@ def plant_engine(*, engine: str = "mujoco", plant: str = "exact", plant_seed: in
                  field: str = "f180-2006", profile: str = "cmrd2006", robots: int = 3, vision: str = "realistic",
                  rng: np.random.Generator):
     """(engine, plant): the engine of ``embedded_bed`` itself, e.g. to serve it on the network
-    (``protocol.server.SimServer``) as a test bed for ``calibration.network``."""
+    (``protocol.server.SimServer``) as a test bed for ``protocol.network_bed``."""
     if isinstance(robots, bool) or not isinstance(robots, int) or not 2 <= robots <= 8:
         raise ConfigError(f"robots must be an integer in 2..8 (a pass needs two), got {robots!r}")
     fld = load_field(field)

@@ -1,6 +1,6 @@
 """The network test bed: a simulator on the league's protocols, driven as a team drives it.
 
-``NetworkBed`` is a ``bed.TestBed`` over UDP: vision from SSL-Vision packets
+``NetworkBed`` is a ``calibration.bed.TestBed`` over UDP: vision from SSL-Vision packets
 (``protocol.team_io.VisionInput``, the vision frame as it is: no side flip), robot commands over
 the simulation protocol (``RobotControl`` to the team's port; ER-Force's simulator, our
 ``SimServer``) or grSim's legacy ``grSim_Packet`` (``protocol.team_io.CommandOutput``),
@@ -15,7 +15,7 @@ grSim's replacement packet (``protocol.convert``), the ball with a velocity if a
   step is exactly one frame; against a real-time one, whatever arrived since.
 - **Feedback**: ``ball_contact`` from the simulation protocol's ``RobotControlResponse``
   (``dribbler_ball_contact``; grSim: never). Neither protocol says when a kicker fired, so kicks
-  are inferred from vision (``kick_seen.KickSeen``); ``feedback_delay`` is the camera's delay
+  are inferred from vision (``calibration.kick_seen.KickSeen``); ``feedback_delay`` is the camera's delay
   plus the detections that takes.
 - **Errors**: nothing on the vision port, no geometry, our robots not in the frames, no answer
   on the simulation protocol's team port, a placement the simulator refuses or that vision does
@@ -31,17 +31,17 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
+from ..calibration.bed import BedObservation, Feedback, RobotKey
+from ..calibration.kick_seen import POST, KickSeen
 from ..errors import ConfigError
 from ..frames import KickMode, RobotCommand
 from ..geometry.field import Field
-from ..protocol import convert
-from ..protocol.packets import DropCounter, parse
-from ..protocol.proto import ssl_simulation_control_pb2 as control_pb
-from ..protocol.ports import LOOPBACK, Endpoint, SimulatorPorts
-from ..protocol.team_io import CommandOutput, VisionInput
-from ..protocol.transport import UdpSender
-from .bed import BedObservation, Feedback, RobotKey
-from .kick_seen import POST, KickSeen
+from . import convert
+from .packets import DropCounter, parse
+from .ports import LOOPBACK, Endpoint, SimulatorPorts
+from .proto import ssl_simulation_control_pb2 as control_pb
+from .team_io import CommandOutput, VisionInput
+from .transport import UdpSender
 
 log = logging.getLogger("sslcombo.calibration")
 
