@@ -116,9 +116,7 @@ def test_vision_and_responses_agree_with_the_embedded_bed(both):
     assert abs(nv.frame_drop - ev.frame_drop) < 0.05 and abs(nv.rate - ev.rate) < 2.0
     for key, r in net["responses"].items():
         e = emb["responses"][key]
-        # the response model holds each command's velocity for its period from its arrival: a frame (17 ms)
-        # on the network bed, a 10 ms step on the embedded one, so the network fit's delay is half a frame longer
-        assert -0.003 < r.command_delay - e.command_delay < 0.012, (key, r, e)
+        assert abs(r.command_delay - e.command_delay) < 0.005, (key, r, e)
         assert abs(r.gain / e.gain - 1) < 0.04, (key, r, e)
 
 

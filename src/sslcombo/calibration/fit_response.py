@@ -31,6 +31,7 @@ TAU_BOUNDS = (0.002, 0.5)  #: [s] drive time constant
 GAIN_BOUNDS = (0.5, 1.5)  #: [1]
 DELAY_BOUNDS = (0.0, 0.3)  #: [s]
 LAG = 0.05  #: [s] displacements between detections about this far apart are fitted
+SUB_STEP = 0.0105  #: [s] commands held longer are followed in sub-steps of at most this (an engine's step: one)
 
 
 @dataclass(frozen=True, slots=True)
@@ -58,20 +59,28 @@ class ResponseResult:
 def predicted_positions(data: StepData, limits: RobotResponse, delay: float, tau: float, gain: float,
                         p0: np.ndarray, theta: float) -> np.ndarray:
     """[m] (n, 2) positions at the detections' capture times under the response model."""
-    arrive = data.sends + delay
-    k = len(arrive)
-    vel = np.empty((k, 2))
+    sends = data.sends + delay
+    seg = np.diff(sends, append=sends[-1] + limits.period)
+    # a command held longer than ``SUB_STEP`` (a network bed's frame) is followed in sub-steps: the
+    # drive does not wait for the next command to move on (on an engine's 10 ms steps: one each)
+    parts = np.maximum(1, np.ceil(seg / SUB_STEP - 1e-6)).astype(int)
+    first = np.repeat(np.cumsum(parts) - parts, parts)
+    arrive = np.repeat(sends, parts) + (np.arange(len(first)) - first) * np.repeat(seg / parts, parts)
+    vel = np.empty((len(arrive), 2))
     vx = vy = 0.0
-    seg = np.diff(arrive, append=arrive[-1] + limits.period)
-    models: dict = {}  # one per command duration (to 1 ms): a network bed's steps are its frames, not all equal
-    for i, ((f, l), dt) in enumerate(zip(data.commands.tolist(), np.round(seg, 3).tolist())):
+    models: dict = {}  # one per sub-step duration (to 1 ms)
+    j = 0
+    for (f, l), n, dt in zip(data.commands.tolist(), parts.tolist(), np.round(seg / parts, 3).tolist()):
         respond = models.get(dt)
         if respond is None:
             respond = models[dt] = RobotResponse(time_constant=tau, command_delay=0.0, period=dt if dt > 0 else limits.period,
                                                  max_speed=limits.max_speed, acceleration=limits.acceleration,
                                                  braking=limits.braking).respond
-        vx, vy, _ = respond(vx, vy, 0.0, theta, gain * f, gain * l, 0.0)
-        vel[i] = vx, vy
+        for _ in range(n):
+            vx, vy, _ = respond(vx, vy, 0.0, theta, gain * f, gain * l, 0.0)
+            vel[j] = vx, vy
+            j += 1
+    seg = np.diff(arrive, append=arrive[-1] + seg[-1] / parts[-1])
     cum = np.vstack([np.zeros(2), np.cumsum(vel * seg[:, None], axis=0)])  # position at arrive[i] - p0
     t = data.track.t
     i = np.searchsorted(arrive, t, side="right") - 1
