@@ -35,7 +35,7 @@ class DriveForward:
                    roles={"A": 0})
 
 
-def rig(team, protocol="simulation", n=1):
+def rig(team, protocol="simulation", n=1, adapt=None):
     sim = Simulator(SimConfig.from_names("div-b", "ideal"), robot_specs("modern", blue=n, yellow=n),
                     np.random.default_rng(1))
     sim.arrange({("blue", 0): (-1.0, 0.5, 0.0), ("yellow", 0): (1.0, -0.5, math.pi)})
@@ -51,7 +51,7 @@ def rig(team, protocol="simulation", n=1):
         brains.append(DriveForward(team))
         return brains[-1]
 
-    proc = TeamProcess(cfg, factory, on_report=reports.append)
+    proc = TeamProcess(cfg, factory, on_report=reports.append, adapt=adapt)
     server.vision_targets.append(Endpoint(LO, proc.vision_port))
     return sim, server, proc, brains, reports
 
@@ -116,6 +116,31 @@ def test_referee_halt_stops_our_robots():
         run_lockstep(server, proc, 40)
         assert sim.truth().robots[("blue", 0)].pos[0] == pytest.approx(-1.0, abs=0.01)
         assert brains[0].worlds == []  # the AI was not asked
+    finally:
+        proc.close()
+        server.close()
+
+
+def test_an_adapting_ai_ends_its_episode_when_play_stops_and_is_rebuilt_when_it_resumes(tmp_path):
+    """``sslcombo ai --adapt``: the referee stopping play ends the episode (the state is saved),
+    resuming starts the next one on what was learnt (the AI is built again)."""
+    from sslcombo.adapt import store
+    from sslcombo.protocol.inbound import RefereeView
+    from sslcombo.protocol.team_adapt import TeamAdaptation
+
+    path = tmp_path / "adapt.json"
+    learner = TeamAdaptation(str(path), "test-bed", (0,), 0.1, 6.5, 3.0)
+    sim, server, proc, brains, reports = rig("blue", adapt=learner)
+    try:
+        run_lockstep(server, proc, 20)
+        assert len(brains) == 1 and learner.episodes == 1 and not path.exists()
+        proc.input.referee = RefereeView("STOP", "NORMAL_FIRST_HALF", None, 0, 0, 0.0)
+        run_lockstep(server, proc, 10)
+        assert path.exists() and list(store.load(path)) == ["test-bed"]  # the episode's end saved it
+        proc.input.referee = RefereeView("NORMAL_START", "NORMAL_FIRST_HALF", None, 0, 0, 0.0)
+        run_lockstep(server, proc, 10)
+        assert len(brains) == 2 and learner.episodes == 2 and learner.loaded is None  # rebuilt, same memory
+        assert proc.adapt.summary()["episodes"] == 2
     finally:
         proc.close()
         server.close()
