@@ -89,11 +89,12 @@ def calibrate(target, engine, plant, plant_seed, field, profile, robots, team, p
                                   profile=profile, robots=robots, rng=engine_rng)
             info = {"plant": plant, "plant_seed": plant_seed, "field": field, "robot_profile": profile, "seed": seed}
         else:
-            given = [name for name, v in (("--engine", engine), ("--plant", plant), ("--plant-seed", plant_seed)) if v is not None]
+            given = [name for name, v in (("--engine", engine), ("--plant", plant), ("--plant-seed", plant_seed))
+                     if v is not None]
             if given:
-                raise click.UsageError(f"{', '.join(given)} {'is' if len(given) == 1 else 'are'} for the embedded engine; --target {target} is a "
-                                       f"simulator on the network, which runs its own plant (e.g. `sslcombo sim serve "
-                                       f"--plant varied --plant-seed 3`)")
+                raise click.UsageError(f"{', '.join(given)} {'is' if len(given) == 1 else 'are'} for the embedded "
+                                       f"engine; --target {target} is a simulator on the network, which runs its own "
+                                       f"plant (e.g. `sslcombo sim serve --plant varied --plant-seed 3`)")
             bed = network_bed(target, protocol, vision, interfaces, sim_host, control_port, blue_port, yellow_port,
                               grsim_port, team, robots, nominal, connect_timeout)
             info = {"plant": "", "plant_seed": None, "field": bed.field.name, "robot_profile": profile, "seed": seed}

@@ -229,9 +229,9 @@ class NetworkBed:
                 self._placed = None
                 return
         if self._time - t_place > PLACE_SEEN + self.feedback_delay:
-            raise ConfigError(f"robots placed through {self.place_at} ({'SimulatorCommand teleports' if self.protocol == 'simulation' else 'grSim replacement'}) "
-                              f"did not show up there in vision within {PLACE_SEEN:g} s; expected the simulator to "
-                              f"take placements on that port")
+            how = "SimulatorCommand teleports" if self.protocol == "simulation" else "grSim replacement"
+            raise ConfigError(f"robots placed through {self.place_at} ({how}) did not show up there in vision "
+                              f"within {PLACE_SEEN:g} s; expected the simulator to take placements on that port")
 
     def close(self) -> None:
         self.input.close()

@@ -12,12 +12,13 @@ keep the last command), except a kick: once the robot has kicked, the kick is cl
 new packet arms it again. An armed kicker fires as grSim's and ER-Force's do: at once if the ball
 lies at its face (``KickMode.IMMEDIATE``), else when the ball comes into it (``ON_CONTACT``).
 The teleports of one packet are applied together (checked against each other's new poses, as
-``Simulator.arrange`` does); if they do not fit together, one by one, each answered.
+``Simulator.arrange`` does); if they do not fit together, one by one, each answered. Teams run
+by the server itself (``controllers``, e.g. scripted opponents) do not take commands from the
+network.
 
 The geometry packet carries the *nominal* ball model (``geometry_ball``, default the packaged
 ball the AI assumes), as a real ssl-vision publishes what its operators configured: never the
-plant's true ball, which would hand a networked AI the truth. Teams run by the server itself (``controllers``, e.g. scripted
-opponents) do not take commands from the network.
+plant's true ball, which would hand a networked AI the truth.
 
 Timing: real time by default, ``speed`` times faster, ``math.inf`` as fast as possible; or in
 lockstep with the teams named in ``lockstep``: after each step that published a vision frame
