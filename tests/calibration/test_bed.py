@@ -77,6 +77,11 @@ def test_feedback_and_placement():
         o = bed.step([RobotCommand("blue", 0, kick_speed=2.0, kick_mode=KickMode.IMMEDIATE)])
         kicked.append(o.feedback[("blue", 0)].kicked)
     assert any(kicked)
+    bed.place({("blue", 0): (0.0, 0.0, 0.0)}, ball=(-1.0, 0.5), ball_velocity=(1.5, 0.0))  # a ball rolling in
+    seen = [b.x for _ in range(30) for f in bed.step().frames for b in f.balls]
+    assert seen and seen[-1] > -1.0 + 0.2
+    with pytest.raises(ConfigError, match="a ball velocity needs a ball position"):
+        bed.place({}, ball_velocity=(1.0, 0.0))
     with pytest.raises(ConfigError, match="not one of the bed's robots"):
         bed.place({("yellow", 0): (0.0, 0.0, 0.0)})
     with pytest.raises(ConfigError, match="callable arrange"):
