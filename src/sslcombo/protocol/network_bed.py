@@ -12,7 +12,10 @@ grSim's replacement packet (``protocol.convert``), the ball with a velocity if a
 - **Step**: one command packet (every robot of ours; those not commanded are told to stop), then
   wait for the next vision frame(s). ``control_dt`` is the camera's frame period, measured when
   connecting. Against a simulator in lockstep with us (``sslcombo sim serve --lockstep blue``) a
-  step is exactly one frame; against a real-time one, whatever arrived since.
+  step is exactly one frame; against a real-time one, whatever arrived since, and the frames that
+  queued up while the routine was fitting are taken before it places or commands (the clock is
+  then the newest frame's; a command goes out up to a frame after that ``t_sent``, which the
+  fitted radio delay includes).
 - **Feedback**: ``ball_contact`` from the simulation protocol's ``RobotControlResponse``
   (``dribbler_ball_contact``; grSim: never). Neither protocol says when a kicker fired, so kicks
   are inferred from vision (``calibration.kick_seen.KickSeen``); ``feedback_delay`` is the camera's delay
@@ -80,6 +83,7 @@ class NetworkBed:
         self._time = 0.0
         self._last_capture = -math.inf
         self._answered = False
+        self._waiting: list = []  #: frames taken by ``_catch_up``, handed out with the next step's
         self._placed: tuple[float, dict] | None = None  #: (bed time, {robot id: (x, y)}) awaiting confirmation
 
     # -- connecting ---------------------------------------------------------------------------
@@ -168,6 +172,7 @@ class NetworkBed:
             teleports.append(convert.Teleport("ball", x=float(ball[0]), y=float(ball[1]), vx=vx, vy=vy))
         elif ball_velocity is not None:
             raise ConfigError("a ball velocity needs a ball position")
+        self._catch_up()  # a real-time simulator ran on while we were away: place it now, not then
         if self.protocol == "simulation":
             msg = convert.teleports_to_simulator_command(teleports)
         else:
@@ -178,6 +183,7 @@ class NetworkBed:
 
     def step(self, commands: Sequence[RobotCommand] = ()) -> BedObservation:
         """Send one command per robot of ours (the others stop), then take the next vision frame(s)."""
+        self._catch_up()
         given = {(c.team, c.robot_id): c for c in commands}
         out = [given.get(k, RobotCommand(k[0], k[1])) for k in self.robots]
         for c in out:
@@ -197,6 +203,15 @@ class NetworkBed:
         return BedObservation(self._time, tuple(frames), feedback)
 
     # -- inside ---------------------------------------------------------------------------------
+    def _catch_up(self) -> None:
+        """Take the frames already waiting (a real-time simulator runs on between our steps), so
+        that the clock is the newest frame's before we place or command; kept for the next step."""
+        waiting = [f for f in self.input.poll(0.0) if f.t_capture > self._last_capture]
+        if waiting:
+            self._waiting += waiting
+            self._last_capture = max(f.t_capture for f in waiting)
+            self._time = max(self._time, max(f.t_sent for f in waiting))
+
     def _next_frames(self) -> list:
         deadline = time.monotonic() + self.step_timeout
         frames: list = []
@@ -208,6 +223,7 @@ class NetworkBed:
             frames = [f for f in self.input.poll(min(left, 0.5)) if f.t_capture > self._last_capture]
         self._last_capture = max(f.t_capture for f in frames)
         self._time = max(self._time, max(f.t_sent for f in frames))
+        frames, self._waiting = self._waiting + frames, []
         return frames
 
     def _read_control(self) -> None:
