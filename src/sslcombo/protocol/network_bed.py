@@ -13,9 +13,9 @@ grSim's replacement packet (``protocol.convert``), the ball with a velocity if a
   wait for the next vision frame(s). ``control_dt`` is the camera's frame period, measured when
   connecting. Against a simulator in lockstep with us (``sslcombo sim serve --lockstep blue``) a
   step is exactly one frame; against a real-time one, whatever arrived since, and the frames that
-  queued up while the routine was fitting are taken before it places or commands (the clock is
-  then the newest frame's; a command goes out up to a frame after that ``t_sent``, which the
-  fitted radio delay includes).
+  queued up while the routine was fitting are taken before it places or commands, and before a
+  placement the next frame is awaited (the clock is then the newest frame's; a command goes out up
+  to a frame after that ``t_sent``, which the fitted radio delay includes).
 - **Feedback**: ``ball_contact`` from the simulation protocol's ``RobotControlResponse``
   (``dribbler_ball_contact``; grSim: never). Neither protocol says when a kicker fired, so kicks
   are inferred from vision (``calibration.kick_seen.KickSeen``); ``feedback_delay`` is the camera's delay
@@ -172,7 +172,7 @@ class NetworkBed:
             teleports.append(convert.Teleport("ball", x=float(ball[0]), y=float(ball[1]), vx=vx, vy=vy))
         elif ball_velocity is not None:
             raise ConfigError("a ball velocity needs a ball position")
-        self._catch_up()  # a real-time simulator ran on while we were away: place it now, not then
+        self._catch_up(fresh=True)  # a real-time simulator ran on while we were away: place it now, not then
         if self.protocol == "simulation":
             msg = convert.teleports_to_simulator_command(teleports)
         else:
@@ -203,16 +203,22 @@ class NetworkBed:
         return BedObservation(self._time, tuple(frames), feedback)
 
     # -- inside ---------------------------------------------------------------------------------
-    def _catch_up(self) -> None:
+    def _catch_up(self, fresh: bool = False) -> None:
         """Take the frames already waiting (a real-time simulator runs on between our steps), so
-        that the clock is the newest frame's before we place or command; kept for the next step."""
+        that the clock is the newest frame's before we place or command; kept for the next step.
+        ``fresh``: if any were waiting, also wait for the next one to arrive (after a long pause the
+        socket's buffer may hold old frames and have dropped the newer ones: the next is current)."""
         waiting = [f for f in self.input.poll(0.0) if f.t_capture > self._last_capture]
+        if waiting and fresh:
+            waiting += self._await_frames([f.t_capture for f in waiting])
         if waiting:
             self._waiting += waiting
             self._last_capture = max(f.t_capture for f in waiting)
             self._time = max(self._time, max(f.t_sent for f in waiting))
 
-    def _next_frames(self) -> list:
+    def _await_frames(self, seen) -> list:
+        """Frames newer than ``seen`` (capture times) as they arrive, waiting up to ``step_timeout``."""
+        newest = max([self._last_capture, *seen])
         deadline = time.monotonic() + self.step_timeout
         frames: list = []
         while not frames:
@@ -220,7 +226,11 @@ class NetworkBed:
             if left <= 0:
                 raise ConfigError(f"vision on {self.vision_at} stopped: no new frame for {self.step_timeout:g} s "
                                   f"(expected one per camera frame; did the simulator stop or stop waiting for us?)")
-            frames = [f for f in self.input.poll(min(left, 0.5)) if f.t_capture > self._last_capture]
+            frames = [f for f in self.input.poll(min(left, 0.5)) if f.t_capture > newest]
+        return frames
+
+    def _next_frames(self) -> list:
+        frames = self._await_frames(())
         self._last_capture = max(f.t_capture for f in frames)
         self._time = max(self._time, max(f.t_sent for f in frames))
         frames, self._waiting = self._waiting + frames, []
