@@ -1,70 +1,23 @@
-"""``sslcombo calibrate``: calibrate a test bed from vision alone, print what was measured, write the file."""
+"""What ``sslcombo calibrate`` (``protocol.calibrate_cli``) prints and how it runs the routine: the
+progress bar and the table of what was measured."""
 
 from __future__ import annotations
 
-import click
-
-PLANTS = ("exact", "varied", "grsim-like", "rsim-like")
-
-
-@click.command(name="calibrate")
-@click.option("--engine", type=click.Choice(["mujoco", "rsim"]), default="mujoco", show_default=True,
-              help="The embedded engine to calibrate (the network targets grsim/erforce are not built yet).")
-@click.option("--plant", type=click.Choice(PLANTS), default="exact", show_default=True,
-              help="The hidden plant profile the embedded engine runs on.")
-@click.option("--plant-seed", type=click.IntRange(min=0), default=0, show_default=True,
-              help="Which plant of the profile (the same seed gives the same plant as in episodes and runs).")
-@click.option("--field", default="f180-2006", show_default=True, help="Field preset.")
-@click.option("--profile", default="cmrd2006", show_default=True, help="Nominal robot profile (limits, geometry).")
-@click.option("--robots", type=click.IntRange(2, 8), default=3, show_default=True,
-              help="Our robots (blue ids 0..N-1, the scenarios' A, B, C first).")
-@click.option("--budget", type=click.FloatRange(min=1.0), default=300.0, show_default=True,
-              help="Wall-time budget [s]; the plan is cut at a trial boundary when it runs out.")
-@click.option("--sim-time-cap", type=click.FloatRange(min=1.0), default=1800.0, show_default=True,
-              help="Cap on the bed's simulated time [s].")
-@click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True,
-              help="Seed of the routine (layouts, jitter, hold-out folds) and of the engine's noise.")
-@click.option("--out", "out", type=click.Path(dir_okay=False), default="calibration.toml", show_default=True,
-              help="Calibration file to write (TOML, written atomically).")
-@click.option("--quiet", is_flag=True, help="No progress bar.")
-def calibrate(engine, plant, plant_seed, field, profile, robots, budget, sim_time_cap, seed, out, quiet) -> None:
-    """Calibrate the ball, the kickers, the redirect and each robot's response on a test bed.
-
-    The routine sees only vision frames and the robots' feedback, never the engine's truth."""
-    import numpy as np
+def run_with_progress(run, bed, nominal, rng, budget, sim_time_cap, info, quiet):
+    """The routine, with a progress bar unless ``quiet``."""
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
-    from ..errors import SslComboError
-    from ..profiles import load_robot_profile
-    from .embedded import embedded_bed
-    from .file import save_calibration
-    from .routine import calibrate as run
+    if quiet:
+        return run(bed, nominal, rng, budget_s=budget, sim_time_cap=sim_time_cap, info=info)
+    with Progress(TextColumn("{task.description:<14}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
+                  console=Console(stderr=True), transient=True) as bar:
+        task = bar.add_task("start", total=1)
 
-    console = Console(stderr=True)
-    try:
-        nominal = load_robot_profile(profile)
-        engine_rng, routine_rng = np.random.default_rng(seed).spawn(2)
-        bed, _ = embedded_bed(engine=engine, plant=plant, plant_seed=plant_seed, field=field, profile=profile,
-                              robots=robots, rng=engine_rng)
-        info = {"plant": plant, "plant_seed": plant_seed, "field": field, "robot_profile": profile, "seed": seed}
-        if quiet:
-            cal = run(bed, nominal, routine_rng, budget_s=budget, sim_time_cap=sim_time_cap, info=info)
-        else:
-            with Progress(TextColumn("{task.description:<14}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
-                          console=console, transient=True) as bar:
-                task = bar.add_task("start", total=1)
+        def progress(stage: str, done: int, total: int) -> None:
+            bar.update(task, description=stage, completed=done, total=max(total, 1))
 
-                def progress(stage: str, done: int, total: int) -> None:
-                    bar.update(task, description=stage, completed=done, total=max(total, 1))
-
-                cal = run(bed, nominal, routine_rng, budget_s=budget, sim_time_cap=sim_time_cap, progress=progress,
-                          info=info)
-        path = save_calibration(cal, out)
-    except SslComboError as exc:
-        raise click.ClickException(str(exc)) from None
-    click.echo(summary(cal))
-    click.echo(f"wrote {path}")
+        return run(bed, nominal, rng, budget_s=budget, sim_time_cap=sim_time_cap, progress=progress, info=info)
 
 
 def summary(cal) -> str:
