@@ -51,6 +51,7 @@ class SituationSpec:
     pass_speeds: tuple = (2.0, 3.5)  #: [m/s] A's kick speed range of the training trials
     redirect_speeds: tuple = (1.5, 3.5)  #: [m/s] B's kick speed range of the training trials
     shot_speed: float = 4.0  #: [m/s]
+    c_goal_distance: tuple = (0.6, 3.5)  #: [m] C's distance from the goal centre in the training trials (drawn evenly)
     vision: str = "realistic"
     jitter: float = 0.02  #: [m]
     timeout: float = 10.0  #: [s]
@@ -150,15 +151,23 @@ def situation_scenario(sit: Situation, defence: str, *, name: str, seed: int, po
 
 def training_scenario(rng: np.random.Generator, index: int, seed: int, spec: SituationSpec = SituationSpec(),
                       direct_share: float = 0.3) -> Scenario:
-    """One trial of the success model's data: a random situation, B and C where they stand (fixed),
-    random kick speeds, the 1-2-3 shoot or (with probability ``direct_share``) the direct pass
+    """One trial of the success model's data: a random situation, B where it stands, C at a distance
+    from the goal drawn evenly in ``spec.c_goal_distance`` (fixed), random kick speeds, the 1-2-3 shoot or (with probability ``direct_share``) the direct pass
     A->C, against a defence drawn at random. Lines blocked by a still robot are drawn again."""
+    fld = load_field(spec.field)
+    r = load_robot_profile(spec.profile).radius
     for _ in range(MAX_DRAWS):
         sit = draw_situation(rng, spec)
+        # C at a distance from the goal drawn evenly (not by area): shots from close in, where a
+        # reacting keeper can be beaten, are as common as long ones
+        d, phi = _uniform(rng, *spec.c_goal_distance), _uniform(rng, -0.5 * math.pi, 0.5 * math.pi)
+        c = (round(fld.half_length - d * math.cos(phi), 3), round(d * math.sin(phi), 3))
+        if not (_legal(fld, c, r + 0.1) and _free(c, [sit.a, sit.b, sit.keeper, *sit.field_opponents], 2 * r + 0.15)):
+            continue
+        sit = Situation(sit.a, sit.b, c, sit.keeper, sit.field_opponents)
         defence = DEFENCES[int(rng.integers(0, 2))]
         play = "direct-pass" if rng.random() < direct_share else "123"
         speeds = (round(_uniform(rng, *spec.pass_speeds), 2), round(_uniform(rng, *spec.redirect_speeds), 2))
-        fld = load_field(spec.field)
         d_ab = math.dist(sit.a, sit.b)
         d_bc = math.dist(sit.b, sit.c)
         d_ac = math.dist(sit.a, sit.c)
