@@ -26,6 +26,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, replace
 
+import numba as nb
 import numpy as np
 
 from ..errors import ConfigError
@@ -108,6 +109,45 @@ class Choice:
         return d
 
 
+@nb.njit(cache=True)
+def _spot_rules(P, start, others, area, m, clear2, acc, vmax, budget, centre, r_lo, r_hi, ok):
+    """ok[i] = the rules of spot P[i]: inside the field lines by ``m``, out of both defence areas
+    grown by ``m``, at least sqrt(``clear2``) from every robot of ``others``, reachable from
+    ``start`` within ``budget`` [s] (trapezoid from rest: ``acc``, ``vmax``), and between ``r_lo``
+    and ``r_hi`` from ``centre``. ``area``: (1 for arc-shaped defence areas else 0, half length,
+    half width, rectangle depth, rectangle half width, arc radius, half the arc's stretch) [m]."""
+    arc, hl, hw, depth, half, radius, stretch = area[0], area[1], area[2], area[3], area[4], area[5], area[6]
+    d_acc = vmax * vmax / (2.0 * acc)
+    for i in range(P.shape[0]):
+        x, y = P[i, 0], P[i, 1]
+        good = abs(x) <= hl - m and abs(y) <= hw - m
+        if good:
+            dx = hl - abs(x)  # in front of the nearer goal line
+            if arc > 0.5:
+                ay = max(abs(y) - stretch, 0.0)
+                good = not (dx >= -m and dx * dx + ay * ay <= (radius + m) ** 2)
+            else:
+                good = not (dx >= -m and dx <= depth + m and abs(y) <= half + m)
+        if good:
+            r2 = (x - centre[0]) ** 2 + (y - centre[1]) ** 2
+            good = r_lo * r_lo <= r2 <= r_hi * r_hi
+        if good:
+            d = math.sqrt((x - start[0]) ** 2 + (y - start[1]) ** 2)
+            good = (math.sqrt(2.0 * d / acc) if d <= d_acc else vmax / acc + (d - d_acc) / vmax) <= budget
+        j = 0
+        while good and j < others.shape[0]:
+            good = (x - others[j, 0]) ** 2 + (y - others[j, 1]) ** 2 >= clear2
+            j += 1
+        ok[i] = good
+
+
+def field_areas(field) -> np.ndarray:
+    """The field's lines and defence areas as ``_spot_rules`` takes them."""
+    return np.array([1.0 if field.defense_shape == "arc" else 0.0, field.half_length, field.half_width,
+                     field.defense_depth, 0.5 * field.defense_width, field.defense_radius,
+                     0.5 * field.defense_stretch])
+
+
 def travel_time(start, spots, profile: RobotProfile) -> np.ndarray:
     """[s] trapezoid time from rest at ``start`` to each spot (acceleration, top speed of ``profile``)."""
     d = np.hypot(spots[:, 0] - start[0], spots[:, 1] - start[1])
@@ -130,6 +170,7 @@ class PositioningSearch:
         self._rated_direct = 0
         self._yield = 1.0  #: share of the drawn 1-2-3 pairs that were rated in full, last frame
         self._grids: dict = {}  #: the direct passes' index arrays, by (C spots, speeds, incumbent)
+        self._area = (None, None)  #: (id of the field, its ``field_areas``)
         #: the pass speeds, and one slot for the direct pass's incumbent's
         self._direct_speeds = np.append(np.asarray(search.pass_speeds, dtype=float), 0.0)
         self._speeds_123 = (self._direct_speeds.copy(), np.append(np.asarray(search.redirect_speeds, dtype=float), 0.0))
@@ -151,17 +192,16 @@ class PositioningSearch:
             pts[0] = around
         return pts
 
-    def _allowed(self, field, spots, others, profile: RobotProfile) -> np.ndarray:
-        """The rules of a spot: inside the field, out of both defence areas, clear of ``others``."""
+    def _allowed(self, field, spots, start, others, profile: RobotProfile, centre, r_lo, r_hi) -> np.ndarray:
+        """The rules of each spot (``_spot_rules``) for a robot now at ``start``."""
         sp = self.search
-        m = profile.radius + sp.field_margin
-        ok = np.asarray(field.in_field(spots, margin=m), dtype=bool)
-        ok &= ~np.asarray(field.in_defense_area(spots, True, m), dtype=bool)
-        ok &= ~np.asarray(field.in_defense_area(spots, False, m), dtype=bool)
-        if len(others):
-            o = np.asarray(others, dtype=float).reshape(-1, 2)
-            d2 = (spots[:, None, 0] - o[None, :, 0]) ** 2 + (spots[:, None, 1] - o[None, :, 1]) ** 2
-            ok &= d2.min(axis=1) >= (2 * profile.radius + sp.clearance) ** 2
+        key = id(field)
+        if self._area[0] != key:
+            self._area = (key, field_areas(field))
+        ok = np.empty(spots.shape[0], dtype=np.bool_)
+        _spot_rules(spots, np.asarray(start, dtype=float), others, self._area[1], profile.radius + sp.field_margin,
+                    (2 * profile.radius + sp.clearance) ** 2, profile.acceleration, profile.max_speed,
+                    sp.travel_budget, np.asarray(centre, dtype=float), float(r_lo), float(r_hi), ok)
         return ok
 
     # -- one frame --------------------------------------------------------------------------
@@ -186,11 +226,8 @@ class PositioningSearch:
             C[-1] = self.best_direct.c
         with_b = "123" in plays and b_pos is not None
         B = self._spots(sp.b_spots, ((-hl, -hw), (hl, hw)), inc.b if inc is not None else None) if with_b else C[:0]
-        ok = self._allowed(field, np.concatenate([C, B]), others, profile)
-        ok_c, ok_b = ok[:C.shape[0]], ok[C.shape[0]:]
-        ok_c &= travel_time(np.asarray(c_pos, dtype=float), C, profile) <= sp.travel_budget
-        g = field.their_goal
-        ok_c &= (C[:, 0] - g[0]) ** 2 + (C[:, 1] - g[1]) ** 2 <= sp.max_shot ** 2
+        others = np.ascontiguousarray(np.asarray(others, dtype=float).reshape(-1, 2))
+        ok_c = self._allowed(field, C, c_pos, others, profile, field.their_goal, 0.0, sp.max_shot)
         shots = shot_terms(scene, C)
         out = {}
         rated = 0
@@ -198,10 +235,7 @@ class PositioningSearch:
             out["direct-pass"] = self._direct(scene, a, C, ok_c, shots)
             rated = self._rated_direct
         if with_b:
-            ok_b &= travel_time(np.asarray(b_pos, dtype=float), B, profile) <= sp.travel_budget
-            lo, hi = self._legs()
-            d_ab2 = (B[:, 0] - a[0]) ** 2 + (B[:, 1] - a[1]) ** 2
-            ok_b &= (d_ab2 >= lo * lo) & (d_ab2 <= hi * hi)  # the first leg depends on B's spot only
+            ok_b = self._allowed(field, B, b_pos, others, profile, a, *self._legs())  # the first leg: B's spot only
             out["123"] = self._one_two_three(scene, a, B, ok_b, C, ok_c, shots, max(sp.candidates - rated, 1))
         return out
 
@@ -244,12 +278,17 @@ class PositioningSearch:
         return self.best_direct
 
     def _one_two_three(self, scene: Scene, a, B, ok_b, C, ok_c, shots, target: int) -> Choice | None:
-        """The best 1-2-3 shoot among pairs drawn until at least ``target`` were rated in full."""
+        """The best 1-2-3 shoot among pairs drawn until at least ``target`` were rated in full; each
+        drawn (B spot, C spot, pass speed) is rated at every redirect speed (the spots' terms shared)."""
         sp = self.search
         inc = self.best_123
         VP, VR = self._speeds_123
-        if inc is not None:  # its speeds are the last entries; its spots are B[0] and C[0]
-            VP[-1], VR[-1] = inc.pass_speed, inc.redirect_speed
+        nvp = len(sp.pass_speeds)
+        ip_inc = ir_inc = 0
+        if inc is not None:  # its spots are B[0] and C[0]; its speeds are grid entries (else extra slots)
+            ip_inc, ir_inc = _slot(VP, nvp, inc.pass_speed), _slot(VR, len(sp.redirect_speeds), inc.redirect_speed)
+        VR = VR if ir_inc == VR.size - 1 else VR[:-1]
+        nvr = VR.size
         # pairs among the allowed spots only (the rules are checked per spot once)
         jb, jc = np.flatnonzero(ok_b), np.flatnonzero(ok_c)
         if jb.size == 0 or jc.size == 0:
@@ -257,33 +296,45 @@ class PositioningSearch:
             return None
         # the first batch from the last frame's yield (rated / drawn), so that one batch usually does
         batches, rated = [], 0
-        highs = np.array([[jb.size], [jc.size], [len(sp.pass_speeds)], [len(sp.redirect_speeds)]], dtype=float)
-        n = int(math.ceil(target * min(sp.first_batch / max(self._yield, 0.2), 5.0)))
+        highs = np.array([[jb.size], [jc.size], [nvp]], dtype=float)
+        n = int(math.ceil(target / nvr * min(sp.first_batch / max(self._yield, 0.2), 5.0)))
+        empty = np.zeros(0, dtype=np.int64)
+        model = self.model.plays["123"]
         for _ in range(sp.batches):
-            r = (self.rng.random((4, n)) * highs).astype(np.int64)  # uniform indices (faster than integers)
-            ib, ic, ivp, ivr = jb[r[0]], jc[r[1]], r[2], r[3]
+            r = (self.rng.random((3, n)) * highs).astype(np.int64)  # uniform indices (faster than integers)
+            ib, ic, ivp = jb[r[0]], jc[r[1]], r[2]
             if inc is not None and not batches:  # the incumbent, rated exactly on this frame's world
-                ib[0], ic[0], ivp[0], ivr[0] = 0, 0, VP.size - 1, VR.size - 1
-            P, F, k_rated = rate_123(scene, a, B, C, ib, ic, ivp, ivr, VP, VR, model=self.model.plays["123"],
-                                     ok_b=ok_b, ok_c=ok_c, legs=self._legs(), min_clear=sp.min_clear, shots=shots)
-            batches.append((P, F, ib, ic, ivp, ivr))
+                ib[0], ic[0], ivp[0] = 0, 0, ip_inc
+            P, F, k_rated = rate_123(scene, a, B, C, ib, ic, ivp, empty, VP, VR, model=model, ok_b=ok_b, ok_c=ok_c,
+                                     legs=self._legs(), min_clear=sp.min_clear, shots=shots)
+            batches.append((P, F, ib, ic, ivp))
             rated += k_rated
-            self._yield = max(k_rated / n, 0.05)
+            self._yield = max(k_rated / (n * nvr), 0.05)
             if rated >= target or k_rated == 0:
                 break
-            n = int(math.ceil((target - rated) * n / k_rated * 1.1)) + 16  # the shortfall at this batch's yield
-        P0, F0 = batches[0][0], batches[0][1]
+            n = int(math.ceil((target - rated) * n / k_rated * 1.1)) + 4  # the shortfall at this batch's yield
         incumbent = None
-        if inc is not None and P0[0] >= 0:
-            incumbent = Choice("123", C[0].copy(), float(VP[-1]), float(P0[0]), B[0].copy(), float(VR[-1]),
-                               dict(zip(FEATURES_123, F0[0])), rated)
+        if inc is not None and batches[0][0][ir_inc] >= 0:
+            P0, F0 = batches[0][0], batches[0][1]
+            incumbent = Choice("123", C[0].copy(), float(VP[ip_inc]), float(P0[ir_inc]), B[0].copy(),
+                               float(VR[ir_inc]), dict(zip(FEATURES_123, F0[ir_inc])), rated)
         best = None
-        for P, F, ib, ic, ivp, ivr in batches:
+        for P, F, ib, ic, ivp in batches:
             k = int(np.argmax(P))
             if P[k] >= 0 and (best is None or P[k] > best.p):
-                best = Choice("123", C[ic[k]].copy(), float(VP[ivp[k]]), float(P[k]), B[ib[k]].copy(),
-                              float(VR[ivr[k]]), dict(zip(FEATURES_123, F[k])), rated)
+                q = k // nvr
+                best = Choice("123", C[ic[q]].copy(), float(VP[ivp[q]]), float(P[k]), B[ib[q]].copy(),
+                              float(VR[k % nvr]), dict(zip(FEATURES_123, F[k])), rated)
         self.best_123 = self._keep(best, incumbent)
-        if self.best_123 is not None:
+        if self.best_123 is not None and self.best_123.rated != rated:
             self.best_123 = replace(self.best_123, rated=rated)
         return self.best_123
+
+
+def _slot(speeds: np.ndarray, n_grid: int, v: float) -> int:
+    """The index of speed ``v`` in the grid ``speeds[:n_grid]``, else (written there) the extra last slot."""
+    hit = np.flatnonzero(speeds[:n_grid] == v)
+    if hit.size:
+        return int(hit[0])
+    speeds[-1] = v
+    return speeds.size - 1

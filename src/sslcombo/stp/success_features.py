@@ -24,9 +24,29 @@ Features of the 1-2-3 shoot (``FEATURES_123``), angles [rad], lengths [m], speed
   to the pass A->B, A's to the pass B->C, and A's and B's to C's shot, clipped to [0, ``CLEAR_CAP``]
   (the opponents are in the margins and the open angle; a teammate in the way stops the ball too).
 
+The keeper's reaction (last in both lists): the features above take the opponents as still
+robots; a keeper that reacts is modelled as every goalkeeper is built: it keeps its distance from
+its goal line (its observed x) and moves along that line, with its acceleration and top speed,
+to where the rolling ball's path crosses the goal mouth, or, when the path does not cross it,
+onto the line from the goal centre to where the ball is going (``keeper_target``). While the ball
+rolls A->B it moves towards the target of that leg, then towards the target of B->C for the
+second leg's time; where it gets to is its spot when C kicks (from rest each leg):
+
+- ``keeper_lag``: how far [m] that spot still is from the target of the last leg (the keeper is
+  not set when C kicks: a redirect across the goal mouth drags it to the wrong side);
+- ``open_angle_kick``: the widest open interval of the goal mouth from C with the keeper at that
+  spot (C aims at its middle, as the play does when it kicks);
+- ``keeper_react``: the keeper's time to get within reach of the shot where it crosses its line,
+  from that spot and from rest when C kicks, minus the shot's time to get there; clipped to
+  +-``MARGIN_CAP`` (positive: the shot is past before the keeper can reach it).
+
+The keeper is the opponent nearest to their goal centre inside their defence area (grown by a
+robot radius); without one the features are those of an open goal (lag 0, the still open
+angle, ``keeper_react`` = ``MARGIN_CAP``).
+
 The direct pass (``FEATURES_DIRECT``) has the same with A->C as its one leg: ``turn_c`` (from
 A), ``leg_ac``, ``v_c``, ``margin_ac``, ``open_angle``, ``keeper_margin``, ``shot_distance``,
-``t_ball``.
+``t_ball`` and the keeper's three.
 
 Opponents are taken at rest at their observed positions (an opponent's acceleration, braking
 and top speed from the profile the analysis assumes); their velocities are ignored: before a
@@ -43,8 +63,11 @@ import numba as nb
 import numpy as np
 
 FEATURES_123 = ("redirect_angle", "turn_c", "leg_ab", "leg_bc", "v_b", "v_c", "margin_ab", "margin_bc",
-                "open_angle", "keeper_margin", "shot_distance", "t_ball", "own_clearance")
-FEATURES_DIRECT = ("turn_c", "leg_ac", "v_c", "margin_ac", "open_angle", "keeper_margin", "shot_distance", "t_ball")
+                "open_angle", "keeper_margin", "shot_distance", "t_ball", "own_clearance",
+                "keeper_lag", "open_angle_kick", "keeper_react")
+FEATURES_DIRECT = ("turn_c", "leg_ac", "v_c", "margin_ac", "open_angle", "keeper_margin", "shot_distance", "t_ball",
+                   "keeper_lag", "open_angle_kick", "keeper_react")
+N_KEEPER = 3  #: the keeper features, last in both lists
 CLEAR_CAP = 1.0  #: [m] own_clearance is clipped to this
 MARGIN_CAP = 1.0  #: [s] margins are clipped to +- this (beyond it a pass is as safe / as lost as it gets)
 SAMPLES = 4  #: points per leg at which the margin is taken, besides the point nearest to each opponent
@@ -87,22 +110,24 @@ def _robot_time(d, acc, vmax):
 
 
 @nb.njit(cache=True, fastmath=FAST, error_model="numpy")
-def _leg_margin_raw(sx, sy, ex, ey, v, ball, opp, rob, tbuf):
+def _leg_margin_raw(sx, sy, ex, ey, v, ball, opp, rob, tbuf, lo, hi):
     """Least opponent-minus-ball time [s] along start->end for a ball kicked at ``v`` at time 0
-    (unclipped; a later kick at t0 has the margin ``raw - t0``); ``tbuf``: scratch of SAMPLES."""
+    (unclipped; a later kick at t0 has the margin ``raw - t0``); ``tbuf``: scratch of SAMPLES.
+
+    Only the range [``lo``, ``hi``] matters to the caller (its margin is clipped there): the
+    result is at most ``hi``, and the search stops once it is at most ``lo``."""
     dx, dy = ex - sx, ey - sy
     L = math.sqrt(dx * dx + dy * dy)
     if L < 1e-6:
-        return MARGIN_CAP
+        return min(MARGIN_CAP, hi)
     acc_slide, acc_roll, k_switch = ball[0], ball[1], ball[2]
     sw = k_switch * v
     reach, acc, vmax, stop = rob[0], rob[1], rob[2], rob[3]
     ux, uy = dx / L, dy / L
     end = max(L - stop, 0.5 * L)  # the receiver's own body covers the last part
-    for k in range(SAMPLES):
-        tbuf[k] = _ball_time(v, sw, acc_slide, acc_roll, end * (k + 1.0) / SAMPLES)
-    t_end = tbuf[SAMPLES - 1]
-    best = _INF
+    t_end = _ball_time(v, sw, acc_slide, acc_roll, end)
+    filled = False
+    best = hi
     for j in range(opp.shape[0]):
         # bound: no point of the leg is nearer than the segment distance, none is reached later by the ball
         qx, qy = opp[j, 0] - sx, opp[j, 1] - sy
@@ -111,6 +136,11 @@ def _leg_margin_raw(sx, sy, ex, ey, v, ball, opp, rob, tbuf):
         t_near = _robot_time(math.sqrt(gx * gx + gy * gy) - reach, acc, vmax)
         if t_near - t_end >= best:
             continue
+        if not filled:  # the ball's times at the fixed samples, once an opponent may matter
+            for k in range(SAMPLES - 1):
+                tbuf[k] = _ball_time(v, sw, acc_slide, acc_roll, end * (k + 1.0) / SAMPLES)
+            tbuf[SAMPLES - 1] = t_end
+            filled = True
         # the point of the leg nearest to the opponent, then the fixed samples
         m = t_near - _ball_time(v, sw, acc_slide, acc_roll, max(along, 1e-3))
         if m < best:
@@ -121,6 +151,8 @@ def _leg_margin_raw(sx, sy, ex, ey, v, ball, opp, rob, tbuf):
             m = _robot_time(math.sqrt(ox * ox + oy * oy) - reach, acc, vmax) - tbuf[k]
             if m < best:
                 best = m
+        if best <= lo:
+            break
     return best
 
 
@@ -129,10 +161,92 @@ def _clip(m):
     return min(max(m, -MARGIN_CAP), MARGIN_CAP)
 
 
+@nb.njit(cache=True, fastmath=FAST, error_model="numpy", inline="always")
+def _robot_reach(t, acc, vmax):
+    """[m] how far a robot gets from rest in ``t`` [s] (acceleration ``acc``, top speed ``vmax``)."""
+    if t <= 0.0:
+        return 0.0
+    t_acc = vmax / acc
+    if t <= t_acc:
+        return 0.5 * acc * t * t
+    return 0.5 * vmax * t_acc + vmax * (t - t_acc)
+
+
+@nb.njit(cache=True, fastmath=FAST, error_model="numpy", inline="always")
+def _keeper_target(keeper, goal_y, sx, sy, ex, ey):
+    """[m] the y on the keeper's line (x = keeper[1]) a keeper goes to while the ball rolls s->e:
+    where the path crosses its line if that is inside the goal mouth, else on the line from the
+    goal centre (keeper[4], goal_y) to e; within the mouth (|y - goal_y| <= keeper[3])."""
+    kx, half, gx = keeper[1], keeper[3], keeper[4]
+    if ex - sx > 1e-6 and kx > sx:
+        y = sy + (ey - sy) * (kx - sx) / (ex - sx)
+        if abs(y - goal_y) <= half:
+            return y
+    if gx - ex > 1e-6:
+        y = goal_y + (ey - goal_y) * (gx - kx) / (gx - ex)
+    else:
+        y = goal_y + (half if ey > goal_y else -half)
+    return min(max(y, goal_y - half), goal_y + half)
+
+
+@nb.njit(cache=True, fastmath=FAST, error_model="numpy", inline="always")
+def _keeper_move(y, target, t, rob):
+    """[m] the keeper's y after moving from rest at ``y`` towards ``target`` for ``t`` [s]."""
+    d = target - y
+    s = _robot_reach(t, rob[1], rob[2])
+    if abs(d) <= s:
+        return target
+    return y + (s if d > 0.0 else -s)
+
+
 @nb.njit(cache=True, fastmath=FAST, error_model="numpy")
-def _open_angle(cx, cy, goal, opp, r_obs, st, en, out):
-    """The widest open interval of the goal mouth from (cx, cy): out = (width, aim_x, aim_y);
-    ``st``, ``en``: scratch of at least len(opp)."""
+def _keeper_view(cx, cy, y_kick, target, shots_j, keeper, r_obs, ball, rob, shot_speed, row, k0):
+    """The keeper features into row[k0:k0 + 3] for C at (cx, cy) with the keeper at ``y_kick``
+    when C kicks (``target``: where it was going); ``shots_j``: C's row of ``shot_terms`` (the
+    goal mouth's open intervals without the keeper)."""
+    kx = keeper[1]
+    row[k0] = abs(target - y_kick)
+    dx, dy = kx - cx, y_kick - cy
+    if dx < 1e-3:  # C level with the keeper's line: no shot past it
+        row[k0 + 1] = 0.0
+        row[k0 + 2] = -MARGIN_CAP
+        return
+    ref = shots_j[5]
+    ka = math.atan2(dy, dx) - ref
+    h = math.asin(min(r_obs / math.sqrt(dx * dx + dy * dy), 1.0))
+    sk, ek = ka - h, ka + h
+    best_w, best_mid = 0.0, 0.0
+    for g in range(int(shots_j[6])):  # each open interval less the keeper's shadow: up to two pieces
+        lo_g, hi_g = shots_j[7 + 2 * g], shots_j[8 + 2 * g]
+        b1 = min(hi_g, sk)
+        if b1 - lo_g > best_w:
+            best_w, best_mid = b1 - lo_g, 0.5 * (lo_g + b1)
+        a2 = max(lo_g, ek)
+        if hi_g - a2 > best_w:
+            best_w, best_mid = hi_g - a2, 0.5 * (a2 + hi_g)
+    row[k0 + 1] = best_w
+    if best_w <= 0.0:
+        row[k0 + 2] = -MARGIN_CAP
+        return
+    ang = best_mid + ref
+    c = math.cos(ang)
+    ys = cy + dx * math.sin(ang) / c  # where the shot at the interval's middle crosses the keeper's line
+    t_ball = _ball_time(shot_speed, ball[2] * shot_speed, ball[0], ball[1], dx / c)
+    row[k0 + 2] = _clip(_robot_time(abs(ys - y_kick) - rob[0], rob[1], rob[2]) - t_ball)
+
+
+@nb.njit(cache=True, fastmath=FAST, error_model="numpy", inline="always")
+def _no_keeper(shots_j, row, k0):
+    row[k0] = 0.0
+    row[k0 + 1] = shots_j[0]
+    row[k0 + 2] = MARGIN_CAP
+
+
+@nb.njit(cache=True, fastmath=FAST, error_model="numpy")
+def _gaps(cx, cy, goal, opp, skip, r_obs, st, en, gaps):
+    """The open intervals of the goal mouth from (cx, cy), every opponent but ``skip`` a disc:
+    gaps[k] = (low, high) [rad] relative to the direction of the goal's middle, in order; returns
+    (how many, that direction [rad]). ``st``, ``en``, ``gaps``: scratch of at least len(opp) + 1."""
     gx, ylo, yhi = goal[0], goal[1], goal[2]
     ref = math.atan2(0.5 * (ylo + yhi) - cy, gx - cx)
     a1 = math.atan2(ylo - cy, gx - cx) - ref
@@ -141,6 +255,8 @@ def _open_angle(cx, cy, goal, opp, r_obs, st, en, out):
     m = 0
     gd = math.sqrt((gx - cx) ** 2 + (0.5 * (ylo + yhi) - cy) ** 2)
     for j in range(opp.shape[0]):
+        if j == skip:
+            continue
         ox, oy = opp[j, 0] - cx, opp[j, 1] - cy
         d = math.sqrt(ox * ox + oy * oy)
         if d >= gd + r_obs or d < 1e-9:
@@ -161,19 +277,31 @@ def _open_angle(cx, cy, goal, opp, r_obs, st, en, out):
         st[i] = s
         en[i] = e
         m += 1
-    best_w, best_mid = 0.0, 0.0
+    n = 0
     cur = lo
     for i in range(m + 1):
         nxt = hi if i == m else st[i]
-        if nxt - cur > best_w:
-            best_w, best_mid = nxt - cur, 0.5 * (cur + nxt)
+        if nxt - cur > 1e-12:
+            gaps[n, 0], gaps[n, 1] = cur, nxt
+            n += 1
         if i < m and en[i] > cur:
             cur = en[i]
+    return n, ref
+
+
+@nb.njit(cache=True, fastmath=FAST, error_model="numpy")
+def _open_angle(cx, cy, goal, opp, r_obs, st, en, gaps, out):
+    """The widest open interval of the goal mouth from (cx, cy): out = (width, aim_x, aim_y)."""
+    n, ref = _gaps(cx, cy, goal, opp, -1, r_obs, st, en, gaps)
+    best_w, best_mid = 0.0, 0.0
+    for k in range(n):
+        if gaps[k, 1] - gaps[k, 0] > best_w:
+            best_w, best_mid = gaps[k, 1] - gaps[k, 0], 0.5 * (gaps[k, 0] + gaps[k, 1])
     ang = best_mid + ref
     c = math.cos(ang)
     out[0] = best_w
-    out[1] = gx
-    out[2] = cy + (gx - cx) * math.sin(ang) / c if c > 1e-9 else 0.5 * (ylo + yhi)
+    out[1] = goal[0]
+    out[2] = cy + (goal[0] - cx) * math.sin(ang) / c if c > 1e-9 else 0.5 * (goal[1] + goal[2])
 
 
 @nb.njit(cache=True, fastmath=FAST, error_model="numpy", inline="always")
@@ -184,28 +312,34 @@ def _angle_at(px, py, qx, qy, rx, ry):
 
 
 @nb.njit(cache=True, fastmath=FAST, error_model="numpy")
-def _shots(C, shot_speed, goal, opp, r_obs, ball, rob, out):
-    """Per spot of C: (open angle, aim x, aim y, raw keeper margin, shot distance)."""
+def _shots(C, shot_speed, goal, opp, skip, r_obs, ball, rob, out):
+    """Per spot of C: (open angle, aim x, aim y, raw keeper margin, shot distance, direction of the
+    goal's middle, how many open intervals without opponent ``skip`` (the keeper), those intervals)."""
     st = np.empty(opp.shape[0] + 1)
     en = np.empty(opp.shape[0] + 1)
+    gaps = np.empty((opp.shape[0] + 1, 2))
     tmp = np.empty(3)
     tbuf = np.empty(SAMPLES)
     for i in range(C.shape[0]):
         cx, cy = C[i, 0], C[i, 1]
-        _open_angle(cx, cy, goal, opp, r_obs, st, en, tmp)
+        _open_angle(cx, cy, goal, opp, r_obs, st, en, gaps, tmp)
         out[i, 0], out[i, 1], out[i, 2] = tmp[0], tmp[1], tmp[2]
-        out[i, 3] = _leg_margin_raw(cx, cy, tmp[1], tmp[2], shot_speed, ball, opp, rob, tbuf)
+        out[i, 3] = _leg_margin_raw(cx, cy, tmp[1], tmp[2], shot_speed, ball, opp, rob, tbuf, -_INF, _INF)
         out[i, 4] = math.sqrt((tmp[1] - cx) ** 2 + (tmp[2] - cy) ** 2)
+        n, ref = _gaps(cx, cy, goal, opp, skip, r_obs, st, en, gaps)
+        out[i, 5], out[i, 6] = ref, n
+        for k in range(n):
+            out[i, 7 + 2 * k], out[i, 8 + 2 * k] = gaps[k, 0], gaps[k, 1]
 
 
 @nb.njit(cache=True, fastmath=FAST, error_model="numpy", inline="always")
-def _seg_dist(px, py, sx, sy, ex, ey):
-    """[m] from (px, py) to the segment s-e."""
+def _seg_dist2(px, py, sx, sy, ex, ey):
+    """[m^2] squared distance from (px, py) to the segment s-e."""
     dx, dy = ex - sx, ey - sy
     L2 = dx * dx + dy * dy
     t = 0.0 if L2 < 1e-12 else min(max(((px - sx) * dx + (py - sy) * dy) / L2, 0.0), 1.0)
     qx, qy = sx + t * dx - px, sy + t * dy - py
-    return math.sqrt(qx * qx + qy * qy)
+    return qx * qx + qy * qy
 
 
 @nb.njit(cache=True, fastmath=FAST, error_model="numpy", inline="always")
@@ -221,12 +355,20 @@ def _logistic(row, w_raw, w_sq, sq_idx, w0):
 
 
 @nb.njit(cache=True, fastmath=FAST, error_model="numpy")
-def _kernel_123(a, B, C, ib, ic, ivp, ivr, VP, VR, shots, ball, opp, rob, ok_b, ok_c, lo, hi, min_clear,
-                w_raw, w_sq, sq_idx, w0, out, P):
+def _kernel_123(a, B, C, ib, ic, ivp, ivr, VP, VR, shots, ball, opp, rob, keeper, goal, r_obs, shot_speed, ok_b,
+                ok_c, lo, hi, min_clear, w_raw, w_sq, sq_idx, w0, out, P):
     """Features (out) and P(success) (P; -1: breaks a rule) per candidate; returns how many were
-    rated in full (features and P computed; the own-clearance rule may then still reject them)."""
+    rated in full (features and P computed; the own-clearance rule may then still reject them).
+
+    Candidate n is B[ib[n]], C[ic[n]], VP[ivp[n]] and VR[ivr[n]], one row each; with ``ivr`` of
+    length 0 every pair n is rated at every entry of VR instead (rows n * len(VR) + k), sharing
+    what depends on the spots only."""
     tbuf = np.empty(SAMPLES)
+    goal_y = 0.5 * (goal[1] + goal[2])
+    k0 = 13
     rated = 0
+    every = ivr.shape[0] == 0
+    nvr = VR.shape[0] if every else 1
     # the first leg depends on B's spot and A's kick speed only: one margin per pair of them
     mab = np.full((B.shape[0], VP.shape[0]), np.nan)
     for n in range(ib.shape[0]):
@@ -234,43 +376,68 @@ def _kernel_123(a, B, C, ib, ic, ivp, ivr, VP, VR, shots, ball, opp, rob, ok_b, 
         bx, by, cx, cy = B[i, 0], B[i, 1], C[j, 0], C[j, 1]
         lab = math.sqrt((bx - a[0]) ** 2 + (by - a[1]) ** 2)
         lbc = math.sqrt((cx - bx) ** 2 + (cy - by) ** 2)
+        base = n * nvr
         if not (ok_b[i] and ok_c[j] and lo <= lab <= hi and lo <= lbc <= hi):
-            P[n] = -1.0
+            for k in range(nvr):
+                P[base + k] = -1.0
             continue
-        vp, vr = VP[ivp[n]], VR[ivr[n]]
-        sw_p, sw_r = ball[2] * vp, ball[2] * vr
+        vp = VP[ivp[n]]
+        sw_p = ball[2] * vp
         t_ab = min(_ball_time(vp, sw_p, ball[0], ball[1], lab), 10.0)
-        t_c = min(t_ab + _ball_time(vr, sw_r, ball[0], ball[1], lbc), 10.0)
         m = mab[i, ivp[n]]
         if m != m:  # not yet computed (nan)
-            m = _clip(_leg_margin_raw(a[0], a[1], bx, by, vp, ball, opp, rob, tbuf))
+            m = _clip(_leg_margin_raw(a[0], a[1], bx, by, vp, ball, opp, rob, tbuf, -MARGIN_CAP, MARGIN_CAP))
             mab[i, ivp[n]] = m
-        row = out[n]
-        row[0] = _angle_at(bx, by, a[0], a[1], cx, cy)
-        row[1] = _angle_at(cx, cy, bx, by, shots[j, 1], shots[j, 2])
-        row[2] = lab
-        row[3] = lbc
-        row[4] = _ball_speed(vp, sw_p, ball[0], ball[1], lab)
-        row[5] = _ball_speed(vr, sw_r, ball[0], ball[1], lbc)
-        row[6] = m
-        row[7] = _clip(_leg_margin_raw(bx, by, cx, cy, vr, ball, opp, rob, tbuf) - t_ab)
-        row[8] = shots[j, 0]
-        row[9] = _clip(shots[j, 3] - t_c)
-        row[10] = shots[j, 4]
-        row[11] = t_c
         ax, ay = shots[j, 1], shots[j, 2]
-        clear = min(_seg_dist(cx, cy, a[0], a[1], bx, by), _seg_dist(a[0], a[1], bx, by, cx, cy),
-                    _seg_dist(bx, by, cx, cy, ax, ay), _seg_dist(a[0], a[1], cx, cy, ax, ay))
-        row[12] = min(clear, CLEAR_CAP)
-        p = _logistic(row, w_raw, w_sq, sq_idx, w0)
-        rated += 1
-        P[n] = p if clear >= min_clear else -1.0
+        clear = math.sqrt(min(_seg_dist2(cx, cy, a[0], a[1], bx, by), _seg_dist2(a[0], a[1], bx, by, cx, cy),
+                              _seg_dist2(bx, by, cx, cy, ax, ay), _seg_dist2(a[0], a[1], cx, cy, ax, ay)))
+        r0 = out[base]
+        r0[0] = _angle_at(bx, by, a[0], a[1], cx, cy)
+        r0[1] = _angle_at(cx, cy, bx, by, ax, ay)
+        r0[2] = lab
+        r0[3] = lbc
+        r0[4] = _ball_speed(vp, sw_p, ball[0], ball[1], lab)
+        r0[6] = m
+        r0[8] = shots[j, 0]
+        r0[10] = shots[j, 4]
+        r0[12] = min(clear, CLEAR_CAP)
+        y1, tgt, y_last = 0.0, 0.0, 0.0
+        if keeper[0] >= 0.0:
+            y1 = _keeper_move(keeper[2], _keeper_target(keeper, goal_y, a[0], a[1], bx, by), t_ab, rob)
+            tgt = _keeper_target(keeper, goal_y, bx, by, cx, cy)
+        for k in range(nvr):
+            row = out[base + k]
+            if k > 0:
+                row[:] = r0
+            vr = VR[k] if every else VR[ivr[n]]
+            sw_r = ball[2] * vr
+            t_c = min(t_ab + _ball_time(vr, sw_r, ball[0], ball[1], lbc), 10.0)
+            row[5] = _ball_speed(vr, sw_r, ball[0], ball[1], lbc)
+            row[7] = _clip(_leg_margin_raw(bx, by, cx, cy, vr, ball, opp, rob, tbuf, t_ab - MARGIN_CAP,
+                                           t_ab + MARGIN_CAP) - t_ab)
+            row[9] = _clip(shots[j, 3] - t_c)
+            row[11] = t_c
+            if keeper[0] >= 0.0:
+                y_kick = _keeper_move(y1, tgt, t_c - t_ab, rob)
+                if k > 0 and y_kick == y_last:  # the same spot at the kick as at the last speed
+                    row[k0:k0 + N_KEEPER] = out[base + k - 1, k0:k0 + N_KEEPER]
+                else:
+                    _keeper_view(cx, cy, y_kick, tgt, shots[j], keeper, r_obs, ball, rob, shot_speed, row, k0)
+                y_last = y_kick
+            else:
+                _no_keeper(shots[j], row, k0)
+            p = _logistic(row, w_raw, w_sq, sq_idx, w0)
+            rated += 1
+            P[base + k] = p if clear >= min_clear else -1.0
     return rated
 
 
 @nb.njit(cache=True, fastmath=FAST, error_model="numpy")
-def _kernel_direct(a, C, ic, ivp, VP, shots, ball, opp, rob, ok_c, lo, hi, w_raw, w_sq, sq_idx, w0, out, P):
+def _kernel_direct(a, C, ic, ivp, VP, shots, ball, opp, rob, keeper, goal, r_obs, shot_speed, ok_c, lo, hi, w_raw,
+                   w_sq, sq_idx, w0, out, P):
     tbuf = np.empty(SAMPLES)
+    goal_y = 0.5 * (goal[1] + goal[2])
+    k0 = 8
     rated = 0
     for n in range(ic.shape[0]):
         j = ic[n]
@@ -286,11 +453,17 @@ def _kernel_direct(a, C, ic, ivp, VP, shots, ball, opp, rob, ok_c, lo, hi, w_raw
         row[0] = _angle_at(cx, cy, a[0], a[1], shots[j, 1], shots[j, 2])
         row[1] = lac
         row[2] = _ball_speed(vp, sw, ball[0], ball[1], lac)
-        row[3] = _clip(_leg_margin_raw(a[0], a[1], cx, cy, vp, ball, opp, rob, tbuf))
+        row[3] = _clip(_leg_margin_raw(a[0], a[1], cx, cy, vp, ball, opp, rob, tbuf, -MARGIN_CAP, MARGIN_CAP))
         row[4] = shots[j, 0]
         row[5] = _clip(shots[j, 3] - t_c)
         row[6] = shots[j, 4]
         row[7] = t_c
+        if keeper[0] >= 0.0:
+            tgt = _keeper_target(keeper, goal_y, a[0], a[1], cx, cy)
+            _keeper_view(cx, cy, _keeper_move(keeper[2], tgt, t_c, rob), tgt, shots[j], keeper, r_obs, ball, rob,
+                         shot_speed, row, k0)
+        else:
+            _no_keeper(shots[j], row, k0)
         P[n] = _logistic(row, w_raw, w_sq, sq_idx, w0)
         rated += 1
     return rated
@@ -310,6 +483,24 @@ class Scene:
         self.rob = np.array([opponent_profile.radius + ball.radius, opponent_profile.acceleration,
                              opponent_profile.max_speed, our_profile.radius], dtype=float)
         self.shot_speed = float(shot_speed)
+        #: the keeper: (index or -1, its line's x, its y, the goal's half width, the goal line's x) [m]
+        self.keeper = keeper_of(field, self.opp, opponent_profile.radius)
+
+
+def keeper_of(field, opp: np.ndarray, radius: float) -> np.ndarray:
+    """(index or -1, x, y, goal half width, goal line x): the opponent nearest to their goal centre
+    inside their defence area grown by ``radius`` [m] (see the module docstring)."""
+    g = field.their_goal
+    out = np.array([-1.0, g[0], g[1], 0.5 * field.goal_width, g[0]])
+    if opp.shape[0] == 0:
+        return out
+    inside = np.asarray(field.in_defense_area(opp, True, radius), dtype=bool).reshape(-1)
+    if not inside.any():
+        return out
+    d = np.where(inside, np.hypot(opp[:, 0] - g[0], opp[:, 1] - g[1]), np.inf)
+    k = int(np.argmin(d))
+    out[:3] = (k, min(opp[k, 0], g[0] - 1e-3), opp[k, 1])
+    return out
 
 
 def _pts(x, n=None) -> np.ndarray:
@@ -322,11 +513,13 @@ def _speeds(v, n) -> np.ndarray:
 
 
 def shot_terms(scene: Scene, c) -> np.ndarray:
-    """(M, 5) per spot of C (M, 2): open angle [rad], aim point [m] (2), raw keeper margin [s]
-    (for a shot at time 0), shot distance [m]; shared by every candidate with that spot."""
+    """(M, 9 + 2 len(opponents)) per spot of C (M, 2): open angle [rad], aim point [m] (2), raw
+    keeper margin [s] (for a shot at time 0), shot distance [m], then what the keeper features
+    start from (the direction of the goal's middle [rad], how many open intervals the opponents
+    but the keeper leave, those intervals [rad]); shared by every candidate with that spot."""
     c = _pts(c)
-    out = np.empty((c.shape[0], 5))
-    _shots(c, scene.shot_speed, scene.goal, scene.opp, scene.r_obs, scene.ball, scene.rob, out)
+    out = np.empty((c.shape[0], 9 + 2 * scene.opp.shape[0]))
+    _shots(c, scene.shot_speed, scene.goal, scene.opp, int(scene.keeper[0]), scene.r_obs, scene.ball, scene.rob, out)
     return out
 
 
@@ -342,7 +535,9 @@ def _weights(model, n_raw: int):
 def rate_123(scene: Scene, a, b_spots, c_spots, ib, ic, ivp, ivr, pass_speeds, redirect_speeds, *, model=None,
              ok_b=None, ok_c=None, legs=(0.0, np.inf), min_clear: float = 0.0, shots: np.ndarray | None = None):
     """(P (N,), features (N, len(FEATURES_123)), rated) of N candidates: B at ``b_spots[ib[n]]``, C at
-    ``c_spots[ic[n]]``, A's kick ``pass_speeds[ivp[n]]``, B's ``redirect_speeds[ivr[n]]`` [m/s].
+    ``c_spots[ic[n]]``, A's kick ``pass_speeds[ivp[n]]``, B's ``redirect_speeds[ivr[n]]`` [m/s]; with
+    an empty ``ivr``, every (ib, ic, ivp) at every redirect speed (N = len(ib) x len(redirect_speeds),
+    candidate n x len(redirect_speeds) + k at ``redirect_speeds[k]``).
 
     ``model``: a ``success_model.PlayModel`` of the 1-2-3 shoot (None: P is 0.5). A candidate whose
     spot is not allowed (``ok_b``/``ok_c`` False) or whose leg lies outside ``legs`` [m] gets
@@ -351,7 +546,8 @@ def rate_123(scene: Scene, a, b_spots, c_spots, ib, ic, ivp, ivr, pass_speeds, r
     many candidates had their features and P computed."""
     b_spots, c_spots = _pts(b_spots), _pts(c_spots)
     idx = [np.ascontiguousarray(v, dtype=np.int64) for v in (ib, ic, ivp, ivr)]
-    n = idx[0].shape[0]
+    redirect_speeds = np.ascontiguousarray(redirect_speeds, dtype=float).reshape(-1)
+    n = idx[0].shape[0] * (redirect_speeds.shape[0] if idx[3].shape[0] == 0 else 1)
     shots = shot_terms(scene, c_spots) if shots is None else shots
     ok_b = np.ones(b_spots.shape[0], dtype=np.bool_) if ok_b is None else np.ascontiguousarray(ok_b, dtype=np.bool_)
     ok_c = np.ones(c_spots.shape[0], dtype=np.bool_) if ok_c is None else np.ascontiguousarray(ok_c, dtype=np.bool_)
@@ -359,8 +555,8 @@ def rate_123(scene: Scene, a, b_spots, c_spots, ib, ic, ivp, ivr, pass_speeds, r
     P = np.empty(n)
     rated = _kernel_123(np.asarray(a, dtype=float).reshape(2), b_spots, c_spots, *idx,
                 np.ascontiguousarray(pass_speeds, dtype=float).reshape(-1),
-                np.ascontiguousarray(redirect_speeds, dtype=float).reshape(-1), shots, scene.ball, scene.opp,
-                scene.rob, ok_b, ok_c, float(legs[0]), float(legs[1]), float(min_clear),
+                redirect_speeds, shots, scene.ball, scene.opp,
+                scene.rob, scene.keeper, scene.goal, scene.r_obs, scene.shot_speed, ok_b, ok_c, float(legs[0]), float(legs[1]), float(min_clear),
                         *_weights(model, len(FEATURES_123)), out, P)
     return P, out, int(rated)
 
@@ -379,7 +575,7 @@ def rate_direct(scene: Scene, a, c_spots, ic, ivp, pass_speeds, *, model=None, o
     P = np.empty(n)
     rated = _kernel_direct(np.asarray(a, dtype=float).reshape(2), c_spots, ic, ivp,
                    np.ascontiguousarray(pass_speeds, dtype=float).reshape(-1), shots, scene.ball, scene.opp, scene.rob,
-                           ok_c, float(legs[0]), float(legs[1]), *_weights(model, len(FEATURES_DIRECT)), out, P)
+                           scene.keeper, scene.goal, scene.r_obs, scene.shot_speed, ok_c, float(legs[0]), float(legs[1]), *_weights(model, len(FEATURES_DIRECT)), out, P)
     return P, out, int(rated)
 
 
