@@ -69,6 +69,49 @@ def test_open_angle_and_margins_see_the_opponents():
     assert on < -0.2 < 0.2 < far
 
 
+def _robot_reach(t):
+    """[m] from rest in t [s] (PROF's acceleration and top speed), written out for the test."""
+    t_acc = PROF.max_speed / PROF.acceleration
+    return 0.5 * PROF.acceleration * t * t if t <= t_acc else 0.5 * PROF.max_speed * t_acc + PROF.max_speed * (t - t_acc)
+
+
+def test_keeper_features_follow_the_ball_and_see_the_gap_it_leaves():
+    keeper = [FIELD.half_length - 0.12, -0.2]
+    opp = np.array([keeper, [0.3, 1.2]])
+    a, b, c = np.array([-0.5, 0.4]), np.array([0.6, 0.9]), np.array([1.6, 0.45])
+    r = PROF.radius + BALL.radius
+    kx = keeper[0]
+    # B->C heads into the goal mouth: a keeper following the ball goes to where that path crosses its line
+    y_cross = b[1] + (c[1] - b[1]) * (kx - b[0]) / (c[0] - b[0])
+    assert abs(y_cross) < FIELD.goal_width / 2
+    names = FEATURES_123
+    slow = dict(zip(names, features_123(scene(opp), a, b, c, 2.0, 1.5)[0]))  # time enough to get there
+    assert slow["keeper_lag"] == pytest.approx(0.0)
+    moved = opp.copy()
+    moved[0, 1] = y_cross
+    assert slow["open_angle_kick"] == pytest.approx(best_shot(FIELD, c, moved, r, 0.05).width)
+    assert slow["open_angle"] == pytest.approx(best_shot(FIELD, c, opp, r, 0.05).width)  # the still view
+    # a fast redirect leaves the keeper short of that spot when C kicks
+    fast = dict(zip(names, features_123(scene(opp), a, b, c, 3.5, 3.5)[0]))
+    t_ab = float(BALL.time_to_distance(3.5, np.hypot(*(b - a))))
+    t_bc = float(BALL.time_to_distance(3.5, np.hypot(*(c - b))))
+    # A->B does not head into the goal: towards the line from the goal centre to B first
+    y1 = np.clip(b[1] * (FIELD.half_length - kx) / (FIELD.half_length - b[0]), -0.35, 0.35)
+    y1 = keeper[1] + np.sign(y1 - keeper[1]) * min(abs(y1 - keeper[1]), _robot_reach(t_ab))
+    y_kick = y1 + np.sign(y_cross - y1) * min(abs(y_cross - y1), _robot_reach(t_bc))
+    assert fast["keeper_lag"] == pytest.approx(abs(y_cross - y_kick), abs=1e-9)
+    moved[0, 1] = y_kick
+    assert fast["open_angle_kick"] == pytest.approx(best_shot(FIELD, c, moved, r, 0.05).width)
+    # the keeper's reaction: a shot from close in beats it, one from far out does not
+    near = dict(zip(names, features_123(scene(opp), a, b, [1.7, -0.3], 2.0, 1.5)[0]))
+    far = dict(zip(names, features_123(scene(opp), a, b, [-0.3, -0.3], 2.0, 1.5)[0]))
+    assert near["keeper_react"] > far["keeper_react"]
+    # no keeper (nobody in their defence area): an open goal
+    none = dict(zip(names, features_123(scene(opp[1:]), a, b, c, 2.0, 1.5)[0]))
+    assert none["keeper_react"] == MARGIN_CAP and none["keeper_lag"] == 0.0
+    assert none["open_angle_kick"] == pytest.approx(none["open_angle"])
+
+
 def test_model_file_round_trip_and_bad_files(tmp_path):
     X = np.random.default_rng(0).normal(size=(30, len(FEATURES_123)))
     d = SAFE.to_dict()

@@ -26,14 +26,13 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, replace
 
-import numba as nb
 import numpy as np
 
 from ..errors import ConfigError
 from ..profiles import RobotProfile
 from ..world.ball_model import TwoPhaseBall
 from .params import PlayParams
-from .success_features import FEATURES_123, FEATURES_DIRECT, Scene, rate_123, rate_direct, shot_terms
+from .success_features import FEATURES_123, FEATURES_DIRECT, Scene, rate_123, rate_direct, shot_terms, spot_rules
 from .success_model import SuccessModel
 
 
@@ -109,45 +108,6 @@ class Choice:
         return d
 
 
-@nb.njit(cache=True)
-def _spot_rules(P, start, others, area, m, clear2, acc, vmax, budget, centre, r_lo, r_hi, ok):
-    """ok[i] = the rules of spot P[i]: inside the field lines by ``m``, out of both defence areas
-    grown by ``m``, at least sqrt(``clear2``) from every robot of ``others``, reachable from
-    ``start`` within ``budget`` [s] (trapezoid from rest: ``acc``, ``vmax``), and between ``r_lo``
-    and ``r_hi`` from ``centre``. ``area``: (1 for arc-shaped defence areas else 0, half length,
-    half width, rectangle depth, rectangle half width, arc radius, half the arc's stretch) [m]."""
-    arc, hl, hw, depth, half, radius, stretch = area[0], area[1], area[2], area[3], area[4], area[5], area[6]
-    d_acc = vmax * vmax / (2.0 * acc)
-    for i in range(P.shape[0]):
-        x, y = P[i, 0], P[i, 1]
-        good = abs(x) <= hl - m and abs(y) <= hw - m
-        if good:
-            dx = hl - abs(x)  # in front of the nearer goal line
-            if arc > 0.5:
-                ay = max(abs(y) - stretch, 0.0)
-                good = not (dx >= -m and dx * dx + ay * ay <= (radius + m) ** 2)
-            else:
-                good = not (dx >= -m and dx <= depth + m and abs(y) <= half + m)
-        if good:
-            r2 = (x - centre[0]) ** 2 + (y - centre[1]) ** 2
-            good = r_lo * r_lo <= r2 <= r_hi * r_hi
-        if good:
-            d = math.sqrt((x - start[0]) ** 2 + (y - start[1]) ** 2)
-            good = (math.sqrt(2.0 * d / acc) if d <= d_acc else vmax / acc + (d - d_acc) / vmax) <= budget
-        j = 0
-        while good and j < others.shape[0]:
-            good = (x - others[j, 0]) ** 2 + (y - others[j, 1]) ** 2 >= clear2
-            j += 1
-        ok[i] = good
-
-
-def field_areas(field) -> np.ndarray:
-    """The field's lines and defence areas as ``_spot_rules`` takes them."""
-    return np.array([1.0 if field.defense_shape == "arc" else 0.0, field.half_length, field.half_width,
-                     field.defense_depth, 0.5 * field.defense_width, field.defense_radius,
-                     0.5 * field.defense_stretch])
-
-
 def travel_time(start, spots, profile: RobotProfile) -> np.ndarray:
     """[s] trapezoid time from rest at ``start`` to each spot (acceleration, top speed of ``profile``)."""
     d = np.hypot(spots[:, 0] - start[0], spots[:, 1] - start[1])
@@ -170,7 +130,7 @@ class PositioningSearch:
         self._rated_direct = 0
         self._yield = 1.0  #: share of the drawn 1-2-3 pairs that were rated in full, last frame
         self._grids: dict = {}  #: the direct passes' index arrays, by (C spots, speeds, incumbent)
-        self._area = (None, None)  #: (id of the field, its ``field_areas``)
+        self._scene = None  #: (ids of the field, ball and profiles, the scene built from them)
         #: the pass speeds, and one slot for the direct pass's incumbent's
         self._direct_speeds = np.append(np.asarray(search.pass_speeds, dtype=float), 0.0)
         self._speeds_123 = (self._direct_speeds.copy(), np.append(np.asarray(search.redirect_speeds, dtype=float), 0.0))
@@ -195,11 +155,8 @@ class PositioningSearch:
     def _allowed(self, field, spots, start, others, profile: RobotProfile, centre, r_lo, r_hi) -> np.ndarray:
         """The rules of each spot (``_spot_rules``) for a robot now at ``start``."""
         sp = self.search
-        key = id(field)
-        if self._area[0] != key:
-            self._area = (key, field_areas(field))
         ok = np.empty(spots.shape[0], dtype=np.bool_)
-        _spot_rules(spots, np.asarray(start, dtype=float), others, self._area[1], profile.radius + sp.field_margin,
+        spot_rules(spots, np.asarray(start, dtype=float), others, self._scene[1].area, profile.radius + sp.field_margin,
                     (2 * profile.radius + sp.clearance) ** 2, profile.acceleration, profile.max_speed,
                     sp.travel_budget, np.asarray(centre, dtype=float), float(r_lo), float(r_hi), ok)
         return ok
@@ -216,7 +173,11 @@ class PositioningSearch:
         """
         sp = self.search
         a = np.asarray(ball_pos, dtype=float)
-        scene = Scene(field, opponents, ball, opponent_profile or profile, profile, self.params.shot_speed)
+        key = (id(field), id(ball), id(opponent_profile), id(profile))
+        if self._scene is None or self._scene[0] != key:  # the parts of the scene that stay from frame to frame
+            self._scene = (key, Scene(field, opponents, ball, opponent_profile or profile, profile,
+                                      self.params.shot_speed))
+        scene = self._scene[1].with_opponents(opponents)
         hl, hw = field.half_length, field.half_width
         c_box = ((max(-hl, a[0] - sp.c_behind), -hw), (hl, hw))
         inc = self.best_123 if "123" in plays else None

@@ -90,6 +90,21 @@ def _ball_time(v, sw, acc_slide, acc_roll, d):
 
 
 @nb.njit(cache=True, fastmath=FAST, error_model="numpy", inline="always")
+def _ball_time_speed(v, sw, acc_slide, acc_roll, d):
+    """(``_ball_time``, ``_ball_speed``) of the same ball and distance, sharing the root."""
+    v1 = min(v, sw)
+    ds = (v * v - v1 * v1) / (2.0 * acc_slide)
+    if d <= ds:
+        r = math.sqrt(max(v * v - 2.0 * acc_slide * d, 0.0))
+        return 2.0 * d / (v + r), r
+    disc = v1 * v1 - 2.0 * acc_roll * (d - ds)
+    if disc < 0.0:
+        return _INF, 0.0
+    r = math.sqrt(disc)
+    return (v - v1) / acc_slide + 2.0 * (d - ds) / (v1 + r), r
+
+
+@nb.njit(cache=True, fastmath=FAST, error_model="numpy", inline="always")
 def _ball_speed(v, sw, acc_slide, acc_roll, d):
     v1 = min(v, sw)
     ds = (v * v - v1 * v1) / (2.0 * acc_slide)
@@ -154,6 +169,22 @@ def _leg_margin_raw(sx, sy, ex, ey, v, ball, opp, rob, tbuf, lo, hi):
         if best <= lo:
             break
     return best
+
+
+@nb.njit(cache=True, fastmath=FAST, error_model="numpy", inline="always")
+def _near_times(sx, sy, ex, ey, opp, rob, tn):
+    """tn[j]: opponent j's time [s] to get within reach of the leg start->end (the part before the
+    receiver's body), the bound ``_leg_margin_raw`` starts from; returns that part's length [m]."""
+    dx, dy = ex - sx, ey - sy
+    L = math.sqrt(dx * dx + dy * dy)
+    end = max(L - rob[3], 0.5 * L)
+    ux, uy = dx / max(L, 1e-9), dy / max(L, 1e-9)
+    for j in range(opp.shape[0]):
+        qx, qy = opp[j, 0] - sx, opp[j, 1] - sy
+        along = min(max(qx * ux + qy * uy, 0.0), end)
+        gx, gy = qx - along * ux, qy - along * uy
+        tn[j] = _robot_time(math.sqrt(gx * gx + gy * gy) - rob[0], rob[1], rob[2])
+    return end
 
 
 @nb.njit(cache=True, fastmath=FAST, error_model="numpy", inline="always")
@@ -364,6 +395,7 @@ def _kernel_123(a, B, C, ib, ic, ivp, ivr, VP, VR, shots, ball, opp, rob, keeper
     length 0 every pair n is rated at every entry of VR instead (rows n * len(VR) + k), sharing
     what depends on the spots only."""
     tbuf = np.empty(SAMPLES)
+    tn = np.empty(opp.shape[0])
     goal_y = 0.5 * (goal[1] + goal[2])
     k0 = 13
     rated = 0
@@ -383,7 +415,9 @@ def _kernel_123(a, B, C, ib, ic, ivp, ivr, VP, VR, shots, ball, opp, rob, keeper
             continue
         vp = VP[ivp[n]]
         sw_p = ball[2] * vp
-        t_ab = min(_ball_time(vp, sw_p, ball[0], ball[1], lab), 10.0)
+        t_ab, v_b = _ball_time_speed(vp, sw_p, ball[0], ball[1], lab)
+        t_ab = min(t_ab, 10.0)
+        end_bc = _near_times(bx, by, cx, cy, opp, rob, tn)  # the second leg's bound, for every speed
         m = mab[i, ivp[n]]
         if m != m:  # not yet computed (nan)
             m = _clip(_leg_margin_raw(a[0], a[1], bx, by, vp, ball, opp, rob, tbuf, -MARGIN_CAP, MARGIN_CAP))
@@ -396,7 +430,7 @@ def _kernel_123(a, B, C, ib, ic, ivp, ivr, VP, VR, shots, ball, opp, rob, keeper
         r0[1] = _angle_at(cx, cy, bx, by, ax, ay)
         r0[2] = lab
         r0[3] = lbc
-        r0[4] = _ball_speed(vp, sw_p, ball[0], ball[1], lab)
+        r0[4] = v_b
         r0[6] = m
         r0[8] = shots[j, 0]
         r0[10] = shots[j, 4]
@@ -411,10 +445,14 @@ def _kernel_123(a, B, C, ib, ic, ivp, ivr, VP, VR, shots, ball, opp, rob, keeper
                 row[:] = r0
             vr = VR[k] if every else VR[ivr[n]]
             sw_r = ball[2] * vr
-            t_c = min(t_ab + _ball_time(vr, sw_r, ball[0], ball[1], lbc), 10.0)
-            row[5] = _ball_speed(vr, sw_r, ball[0], ball[1], lbc)
-            row[7] = _clip(_leg_margin_raw(bx, by, cx, cy, vr, ball, opp, rob, tbuf, t_ab - MARGIN_CAP,
-                                           t_ab + MARGIN_CAP) - t_ab)
+            t_bc, row[5] = _ball_time_speed(vr, sw_r, ball[0], ball[1], lbc)
+            t_c = min(t_ab + t_bc, 10.0)
+            t_end = _ball_time(vr, sw_r, ball[0], ball[1], end_bc)
+            near = False  # can any opponent matter (the bound of _leg_margin_raw)?
+            for q in range(opp.shape[0]):
+                near = near or tn[q] - t_end < t_ab + MARGIN_CAP
+            row[7] = MARGIN_CAP if not near else _clip(_leg_margin_raw(
+                bx, by, cx, cy, vr, ball, opp, rob, tbuf, t_ab - MARGIN_CAP, t_ab + MARGIN_CAP) - t_ab)
             row[9] = _clip(shots[j, 3] - t_c)
             row[11] = t_c
             if keeper[0] >= 0.0:
@@ -469,6 +507,63 @@ def _kernel_direct(a, C, ic, ivp, VP, shots, ball, opp, rob, keeper, goal, r_obs
     return rated
 
 
+@nb.njit(cache=True, fastmath=FAST, error_model="numpy", inline="always")
+def _in_area(area, x, y, m):
+    """Whether (x, y) lies in either defence area grown by ``m`` (``area``: see ``field_areas``)."""
+    dx = area[1] - abs(x)  # in front of the nearer goal line
+    if area[0] > 0.5:
+        ay = max(abs(y) - area[6], 0.0)
+        return dx >= -m and dx * dx + ay * ay <= (area[5] + m) ** 2
+    return dx >= -m and dx <= area[3] + m and abs(y) <= area[4] + m
+
+
+@nb.njit(cache=True, fastmath=FAST, error_model="numpy")
+def spot_rules(P, start, others, area, m, clear2, acc, vmax, budget, centre, r_lo, r_hi, ok):
+    """ok[i] = the rules of spot P[i]: inside the field lines by ``m``, out of both defence areas
+    grown by ``m``, at least sqrt(``clear2``) from every robot of ``others``, reachable from
+    ``start`` within ``budget`` [s] (trapezoid from rest: ``acc``, ``vmax``), and between ``r_lo``
+    and ``r_hi`` from ``centre``. ``area``: ``field_areas(field)``."""
+    hl, hw = area[1], area[2]
+    d_acc = vmax * vmax / (2.0 * acc)
+    for i in range(P.shape[0]):
+        x, y = P[i, 0], P[i, 1]
+        good = abs(x) <= hl - m and abs(y) <= hw - m
+        if good:
+            good = not _in_area(area, x, y, m)
+        if good:
+            r2 = (x - centre[0]) ** 2 + (y - centre[1]) ** 2
+            good = r_lo * r_lo <= r2 <= r_hi * r_hi
+        if good:
+            d = math.sqrt((x - start[0]) ** 2 + (y - start[1]) ** 2)
+            good = (math.sqrt(2.0 * d / acc) if d <= d_acc else vmax / acc + (d - d_acc) / vmax) <= budget
+        j = 0
+        while good and j < others.shape[0]:
+            good = (x - others[j, 0]) ** 2 + (y - others[j, 1]) ** 2 >= clear2
+            j += 1
+        ok[i] = good
+
+
+def field_areas(field) -> np.ndarray:
+    """The field's lines and defence areas as ``spot_rules`` takes them: (1 for arc-shaped defence
+    areas else 0, half length, half width, rectangle depth, rectangle half width, arc radius, half
+    the arc's stretch) [m]."""
+    return np.array([1.0 if field.defense_shape == "arc" else 0.0, field.half_length, field.half_width,
+                     field.defense_depth, 0.5 * field.defense_width, field.defense_radius,
+                     0.5 * field.defense_stretch])
+
+
+@nb.njit(cache=True, fastmath=FAST, error_model="numpy")
+def _keeper_index(area, opp, m, gx, gy):
+    """The opponent nearest to (gx, gy) inside their defence area grown by ``m``, or -1."""
+    best, k = _INF, -1
+    for j in range(opp.shape[0]):
+        if opp[j, 0] > 0.0 and _in_area(area, opp[j, 0], opp[j, 1], m):
+            d = (opp[j, 0] - gx) ** 2 + (opp[j, 1] - gy) ** 2
+            if d < best:
+                best, k = d, j
+    return k
+
+
 class Scene:
     """The fixed part of a rating: goal, opponents, ball and opponent figures, as kernel arrays."""
 
@@ -476,31 +571,31 @@ class Scene:
                  post_margin: float = 0.05) -> None:
         right, left = field.their_goal_posts()
         self.goal = np.array([field.half_length, right[1] + post_margin, left[1] - post_margin], dtype=float)
-        self.opp = np.ascontiguousarray(np.asarray(opponents, dtype=float).reshape(-1, 2))
         self.r_obs = float(our_profile.radius + ball.radius)
         self.ball = np.array([ball.acc_slide, ball.acc_roll, ball.k_switch], dtype=float)
         #: reach [m], acceleration [m/s^2], top speed [m/s], receiver's stop length [m]
         self.rob = np.array([opponent_profile.radius + ball.radius, opponent_profile.acceleration,
                              opponent_profile.max_speed, our_profile.radius], dtype=float)
         self.shot_speed = float(shot_speed)
+        self.area = field_areas(field)
+        self._keeper_static = (0.5 * field.goal_width, float(field.their_goal[0]), float(field.their_goal[1]),
+                               float(opponent_profile.radius))
+        self._set_opponents(opponents)
+
+    def _set_opponents(self, opponents) -> None:
+        self.opp = np.ascontiguousarray(np.asarray(opponents, dtype=float).reshape(-1, 2))
+        half, gx, gy, radius = self._keeper_static
+        k = _keeper_index(self.area, self.opp, radius, gx, gy)
         #: the keeper: (index or -1, its line's x, its y, the goal's half width, the goal line's x) [m]
-        self.keeper = keeper_of(field, self.opp, opponent_profile.radius)
+        self.keeper = np.array([-1.0, gx, gy, half, gx]) if k < 0 else \
+            np.array([k, min(self.opp[k, 0], gx - 1e-3), self.opp[k, 1], half, gx])
 
-
-def keeper_of(field, opp: np.ndarray, radius: float) -> np.ndarray:
-    """(index or -1, x, y, goal half width, goal line x): the opponent nearest to their goal centre
-    inside their defence area grown by ``radius`` [m] (see the module docstring)."""
-    g = field.their_goal
-    out = np.array([-1.0, g[0], g[1], 0.5 * field.goal_width, g[0]])
-    if opp.shape[0] == 0:
-        return out
-    inside = np.asarray(field.in_defense_area(opp, True, radius), dtype=bool).reshape(-1)
-    if not inside.any():
-        return out
-    d = np.where(inside, np.hypot(opp[:, 0] - g[0], opp[:, 1] - g[1]), np.inf)
-    k = int(np.argmin(d))
-    out[:3] = (k, min(opp[k, 0], g[0] - 1e-3), opp[k, 1])
-    return out
+    def with_opponents(self, opponents) -> Scene:
+        """The same scene with the opponents at ``opponents`` (the rest shared, not copied)."""
+        s = object.__new__(Scene)
+        s.__dict__.update(self.__dict__)
+        s._set_opponents(opponents)
+        return s
 
 
 def _pts(x, n=None) -> np.ndarray:
