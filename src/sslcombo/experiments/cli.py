@@ -270,8 +270,10 @@ def _situation_run_options(f):
               help="Also write the model here (e.g. src/sslcombo/data/success_model.json, the shipped one).")
 @click.option("--out", type=click.Path(file_okay=False), default="results", show_default=True,
               help="Output directory (files go to OUT/success/).")
+@click.option("--fit-only", is_flag=True, default=False,
+              help="Fit on those of the trials already in OUT/success/trials-seedS.jsonl; run none.")
 @_guard
-def success_model_cmd(trials, seed, workers, backend, progress, model_out, out):
+def success_model_cmd(trials, seed, workers, backend, progress, model_out, out, fit_only):
     """Fit the success model P(success | features) of the 1-2-3 shoot and the direct pass on our trials.
 
     Runs (or resumes) the trials into OUT/success/trials-seedS.jsonl, fits one logistic regression
@@ -280,7 +282,8 @@ def success_model_cmd(trials, seed, workers, backend, progress, model_out, out):
     """
     from .success_data import make_model
 
-    rep = make_model(out, trials, seed, workers=workers, backend=backend, progress=progress, model_out=model_out)
+    rep = make_model(out, trials, seed, workers=workers, backend=backend, progress=progress, model_out=model_out,
+                     fit_only=fit_only)
     for play, r in rep["plays"].items():
         click.echo(f"{play}: {r['trials']} trials ({r['held_out']} held out), held-out Brier {r['brier']:.3f} "
                    f"vs constant rate {r['brier_constant']:.3f}; success rate {100 * r['train_success_rate']:.0f} %")

@@ -43,15 +43,27 @@ def trials_path(out: str | Path, seed: int) -> Path:
     return Path(out) / DATA_DIR / f"trials-seed{seed}.jsonl"
 
 
+def journaled(out: str | Path, n: int, seed: int) -> list[dict]:
+    """The trials of the first ``n`` of ``seed`` already in the journal (none is run), in order."""
+    from .single_trials import read_lines
+
+    done = read_lines(trials_path(out, seed))
+    return [done[f"train-{i:05d}"] for i in range(n) if f"train-{i:05d}" in done]
+
+
 def make_model(out: str | Path, n: int, seed: int, *, workers: int = 1, backend: str = "local",
-               progress: bool = False, model_out: str | Path | None = None) -> dict:
+               progress: bool = False, model_out: str | Path | None = None, fit_only: bool = False) -> dict:
     """Collect (or resume) the trials, fit the model, write it and its report.
 
     Writes ``<out>/success/success_model.json`` (and ``model_out`` too, e.g. the package's
     ``data/success_model.json``), ``<out>/success/report.json``, ``<out>/success/reliability.png``
     and ``<out>/success/features.csv`` (the fit's data: one row per trial, its features and outcome).
+    ``fit_only``: fit on those of the ``n`` trials already journaled, run none.
     """
-    records, errors = collect(out, n, seed, workers=workers, backend=backend, progress=progress)
+    if fit_only:
+        records, errors = journaled(out, n, seed), 0
+    else:
+        records, errors = collect(out, n, seed, workers=workers, backend=backend, progress=progress)
     doc = document([], workers=workers, backend=backend)
     meta = {"command": doc["command"], "date": doc["date"], "sslcombo": __version__, "trials": len(records),
             "trials_requested": n, "errors": errors, "seed": seed, "data": str(trials_path(out, seed)),

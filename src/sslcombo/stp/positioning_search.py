@@ -258,7 +258,7 @@ class PositioningSearch:
         # the first batch from the last frame's yield (rated / drawn), so that one batch usually does
         batches, rated = [], 0
         highs = np.array([[jb.size], [jc.size], [nvp]], dtype=float)
-        n = int(math.ceil(target / nvr * min(sp.first_batch / max(self._yield, 0.2), 5.0)))
+        n = int(math.ceil(target / nvr * min(sp.first_batch / max(self._yield, 0.2), 2.5)))
         empty = np.zeros(0, dtype=np.int64)
         model = self.model.plays["123"]
         for _ in range(sp.batches):
@@ -270,7 +270,8 @@ class PositioningSearch:
                                      legs=self._legs(), min_clear=sp.min_clear, shots=shots)
             batches.append((P, F, ib, ic, ivp))
             rated += k_rated
-            self._yield = max(k_rated / (n * nvr), 0.05)
+            # the yield, smoothed over frames: one frame's odd draw does not overshoot the next one
+            self._yield = 0.5 * self._yield + 0.5 * max(k_rated / (n * nvr), 0.05)
             if rated >= target or k_rated == 0:
                 break
             n = int(math.ceil((target - rated) * n / k_rated * 1.1)) + 4  # the shortfall at this batch's yield
