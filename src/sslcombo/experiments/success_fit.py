@@ -4,7 +4,8 @@
 compute at the play's start (``stp.success_features``: the ball at A's kicker, B and C where they
 stand, the opponents where they start, the nominal ball and our robot profile as the AI assumes
 it for the opponents too). ``fit`` splits the trials by index (the last ``holdout`` share is held
-out), fits one logistic regression per play (scikit-learn, on standardised features and squares)
+out), fits one logistic regression per play (on standardised features and squares; the effects
+whose sign the physics fixes, ``SIGNS``, held to it; scipy's L-BFGS-B, folds from scikit-learn)
 on the rest, and scores the held-out trials: Brier score beside a constant-rate baseline (the
 training trials' success rate), log loss, and reliability bins with Wilson intervals;
 ``plot_reliability`` draws them.
@@ -27,7 +28,15 @@ from ..world.ball_model import load_ball
 from .stats import wilson
 
 #: raw features whose square is a further column (success peaks at middling angles and lengths)
-SQUARES = {"123": ("redirect_angle", "turn_c", "leg_ab", "leg_bc", "own_clearance"), "direct-pass": ("turn_c", "leg_ac")}
+SQUARES = {"123": ("redirect_angle", "turn_c", "leg_ab", "leg_bc"), "direct-pass": ("turn_c", "leg_ac")}
+#: features whose effect on success has a known sign (+1: more is never worse, -1: never better),
+#: from the physics: a larger margin, a wider open angle, a keeper further from being set or slower
+#: to the shot cannot make a goal less likely, a longer shot cannot make it more likely. The fit
+#: holds those coefficients to their sign (features with a square term are left free); with a few
+#: hundred trials and correlated features an unconstrained fit gives some of them the wrong sign,
+#: and a maximising search then goes exactly where that error is largest.
+SIGNS = {"margin_ab": 1, "margin_bc": 1, "margin_ac": 1, "open_angle": 1, "keeper_margin": 1, "keeper_lag": 1,
+         "open_angle_kick": 1, "keeper_react": 1, "own_clearance": 1, "shot_distance": -1}
 HOLDOUT = 0.25  #: share of the trials (the last by index) held out
 #: candidate L2 strengths (scikit-learn's C, inverse) on standardised columns; the fit picks one by
 #: 5-fold cross-validation of the Brier score on the training trials (never the held-out ones)
@@ -103,10 +112,36 @@ def reliability(p: np.ndarray, y: np.ndarray, bins: int = BINS) -> list[dict]:
     return out
 
 
+def logistic_fit(Z: np.ndarray, y: np.ndarray, c: float, signs: np.ndarray) -> tuple[np.ndarray, float]:
+    """(coefficients, intercept) of an L2 logistic regression (scikit-learn's objective: ``c`` x the
+    summed log loss + half the squared coefficients, intercept free) with coefficient k held >= 0
+    where ``signs[k]`` is +1 and <= 0 where it is -1 (L-BFGS-B)."""
+    from scipy.optimize import minimize
+
+    s = 2.0 * np.asarray(y, dtype=float) - 1.0
+
+    def f(wb):
+        w, b = wb[:-1], wb[-1]
+        m = s * (Z @ w + b)
+        loss = np.logaddexp(0.0, -m)
+        g = -s * np.exp(-np.logaddexp(0.0, m))  # d loss / d (Zw + b)
+        return c * loss.sum() + 0.5 * w @ w, np.append(c * (Z.T @ g) + w, c * g.sum())
+
+    bounds = [(0.0, None) if k > 0 else (None, 0.0) if k < 0 else (None, None) for k in signs] + [(None, None)]
+    r = minimize(f, np.zeros(Z.shape[1] + 1), jac=True, method="L-BFGS-B", bounds=bounds,
+                 options={"maxiter": 5000})
+    if not r.success and not np.all(np.isfinite(r.x)):
+        raise ConfigError(f"success model fit did not converge: {r.message}")
+    return r.x[:-1], float(r.x[-1])
+
+
+def _predict(Z: np.ndarray, w: np.ndarray, b: float) -> np.ndarray:
+    return 1.0 / (1.0 + np.exp(-np.clip(Z @ w + b, -40.0, 40.0)))
+
+
 def fit_play(play: str, X: np.ndarray, y: np.ndarray, holdout: float = HOLDOUT) -> tuple[PlayModel, dict]:
     """Fit one play on the first (1 - holdout) trials; score the rest."""
-    from sklearn.linear_model import LogisticRegression  # the fit only: the AI evaluates with numpy
-    from sklearn.model_selection import StratifiedKFold
+    from sklearn.model_selection import StratifiedKFold  # the fit only: the AI evaluates with numpy
 
     n = X.shape[0]
     n_test = int(round(holdout * n))
@@ -127,17 +162,20 @@ def fit_play(play: str, X: np.ndarray, y: np.ndarray, holdout: float = HOLDOUT) 
     k = max(2, min(FOLDS, int(min(yt.sum(), n_train - yt.sum()))))
     folds = list(StratifiedKFold(n_splits=k, shuffle=True, random_state=0).split(Zt, yt))
 
+    signs = np.array([SIGNS.get(f, 0) if f not in SQUARES[play] else 0 for f in raw_names] + [0] * len(idx))
+
     def cv_brier(c: float) -> float:
         errs = []
         for tr, va in folds:
-            m = LogisticRegression(C=c, max_iter=5000).fit(Zt[tr], yt[tr])
-            errs.append(brier(m.predict_proba(Zt[va])[:, 1], yt[va]))
+            w, b = logistic_fit(Zt[tr], yt[tr], c, signs)
+            errs.append(brier(_predict(Zt[va], w, b), yt[va]))
         return float(np.mean(errs))
 
     cv = {c: cv_brier(c) for c in REGULARISATION}
     best_c = min(cv, key=cv.get)
-    lr = LogisticRegression(C=best_c, max_iter=5000).fit(Zt, yt)
-    model = PlayModel(play, SQUARES[play], mean, scale, lr.coef_[0].astype(float), float(lr.intercept_[0]))
+    w, b = logistic_fit(Zt, yt, best_c, signs)
+    model = PlayModel(play, SQUARES[play], mean, scale, w.astype(float), b,
+                      X[:n_train].min(axis=0), X[:n_train].max(axis=0))
     p_test = model.predict(X[n_train:])
     y_test = y[n_train:]
     base = float(y[:n_train].mean())

@@ -12,8 +12,9 @@ C's spot, A's and B's kick speeds) and the best direct pass (C's spot, A's kick 
 - rules as constraints: inside the field by ``field_margin``, out of both defence areas, clear of
   every other robot, legs between ``PlayParams.min_pass`` and ``max_pass``, each robot able to
   reach its spot within ``travel_budget`` (the trapezoid time from rest with the robot profile),
-  C within ``max_shot`` of the goal (inside the model's training data), and our own robots off
-  the ball's path by ``min_clear``;
+  C within ``max_shot`` of the goal (inside the model's training data), our own robots off
+  the ball's path by ``min_clear``, and the ball reaching B and C before it stops; the model
+  itself holds each feature inside the range of its training data (no extrapolation);
 - warm start and hysteresis: the incumbent is rated again on the new world; a new best replaces
   it only if it is better by ``hysteresis`` (a probability), so the targets do not jitter
   between near-equal spots from frame to frame.
@@ -226,7 +227,7 @@ class PositioningSearch:
             VP[n_v] = inc.pass_speed
             ic[-1] = 0 if (C[0, 0] == inc.c[0] and C[0, 1] == inc.c[1]) else n_c - 1
         P, F, rated = rate_direct(scene, a, C, ic, ivp, VP, model=self.model.plays["direct-pass"], ok_c=ok_c,
-                                  legs=self._legs(), shots=shots)
+                                  legs=self._legs(), shots=shots, arrive=True)
         self._rated_direct = rated
         incumbent = None
         if inc is not None and P[-1] >= 0:
@@ -267,7 +268,7 @@ class PositioningSearch:
             if inc is not None and not batches:  # the incumbent, rated exactly on this frame's world
                 ib[0], ic[0], ivp[0] = 0, 0, ip_inc
             P, F, k_rated = rate_123(scene, a, B, C, ib, ic, ivp, empty, VP, VR, model=model, ok_b=ok_b, ok_c=ok_c,
-                                     legs=self._legs(), min_clear=sp.min_clear, shots=shots)
+                                     legs=self._legs(), min_clear=sp.min_clear, shots=shots, arrive=True)
             batches.append((P, F, ib, ic, ivp))
             rated += k_rated
             # the yield, smoothed over frames: one frame's odd draw does not overshoot the next one

@@ -374,12 +374,13 @@ def _seg_dist2(px, py, sx, sy, ex, ey):
 
 
 @nb.njit(cache=True, fastmath=FAST, error_model="numpy", inline="always")
-def _logistic(row, w_raw, w_sq, sq_idx, w0):
+def _logistic(row, w_raw, w_sq, sq_idx, w0, f_lo, f_hi):
+    """The model's P of a row, each feature clipped to the range of the fit's data [f_lo, f_hi]."""
     z = w0
     for k in range(w_raw.shape[0]):
-        z += row[k] * w_raw[k]
+        z += min(max(row[k], f_lo[k]), f_hi[k]) * w_raw[k]
     for q in range(sq_idx.shape[0]):
-        v = row[sq_idx[q]]
+        v = min(max(row[sq_idx[q]], f_lo[sq_idx[q]]), f_hi[sq_idx[q]])
         z += v * v * w_sq[q]
     z = min(max(z, -40.0), 40.0)
     return 1.0 / (1.0 + math.exp(-z))
@@ -387,7 +388,7 @@ def _logistic(row, w_raw, w_sq, sq_idx, w0):
 
 @nb.njit(cache=True, fastmath=FAST, error_model="numpy")
 def _kernel_123(a, B, C, ib, ic, ivp, ivr, VP, VR, shots, ball, opp, rob, keeper, goal, r_obs, shot_speed, ok_b,
-                ok_c, lo, hi, min_clear, w_raw, w_sq, sq_idx, w0, out, P):
+                ok_c, lo, hi, min_clear, arrive, w_raw, w_sq, sq_idx, w0, f_lo, f_hi, out, P):
     """Features (out) and P(success) (P; -1: breaks a rule) per candidate; returns how many were
     rated in full (features and P computed; the own-clearance rule may then still reject them).
 
@@ -464,15 +465,17 @@ def _kernel_123(a, B, C, ib, ic, ivp, ivr, VP, VR, shots, ball, opp, rob, keeper
                 y_last = y_kick
             else:
                 _no_keeper(shots[j], row, k0)
-            p = _logistic(row, w_raw, w_sq, sq_idx, w0)
+            p = _logistic(row, w_raw, w_sq, sq_idx, w0, f_lo, f_hi)
             rated += 1
-            P[base + k] = p if clear >= min_clear else -1.0
+            # the rules on a rated candidate: no teammate in the ball's way, and (``arrive``) the
+            # ball reaches B and C before it stops
+            P[base + k] = p if clear >= min_clear and not (arrive and t_ab + t_bc >= 10.0) else -1.0
     return rated
 
 
 @nb.njit(cache=True, fastmath=FAST, error_model="numpy")
-def _kernel_direct(a, C, ic, ivp, VP, shots, ball, opp, rob, keeper, goal, r_obs, shot_speed, ok_c, lo, hi, w_raw,
-                   w_sq, sq_idx, w0, out, P):
+def _kernel_direct(a, C, ic, ivp, VP, shots, ball, opp, rob, keeper, goal, r_obs, shot_speed, ok_c, lo, hi, arrive,
+                   w_raw, w_sq, sq_idx, w0, f_lo, f_hi, out, P):
     tbuf = np.empty(SAMPLES)
     goal_y = 0.5 * (goal[1] + goal[2])
     k0 = 8
@@ -502,7 +505,7 @@ def _kernel_direct(a, C, ic, ivp, VP, shots, ball, opp, rob, keeper, goal, r_obs
                          shot_speed, row, k0)
         else:
             _no_keeper(shots[j], row, k0)
-        P[n] = _logistic(row, w_raw, w_sq, sq_idx, w0)
+        P[n] = -1.0 if arrive and t_c >= 10.0 else _logistic(row, w_raw, w_sq, sq_idx, w0, f_lo, f_hi)
         rated += 1
     return rated
 
@@ -618,17 +621,17 @@ def shot_terms(scene: Scene, c) -> np.ndarray:
     return out
 
 
-_NO_WEIGHTS = (np.zeros(0), np.zeros(0), np.zeros(0, dtype=np.int64), 0.0)
-
-
 def _weights(model, n_raw: int):
+    """(w_raw, w_sq, sq_idx, w0, feature low, feature high) for the kernels (no model: P = 0.5)."""
     if model is None:
-        return (np.zeros(n_raw),) + _NO_WEIGHTS[1:]
-    return model.w_raw, model.w_sq, model.sq_idx, float(model.w0)
+        return (np.zeros(n_raw), np.zeros(0), np.zeros(0, dtype=np.int64), 0.0, np.full(n_raw, -np.inf),
+                np.full(n_raw, np.inf))
+    return model.w_raw, model.w_sq, model.sq_idx, float(model.w0), model.lo, model.hi
 
 
 def rate_123(scene: Scene, a, b_spots, c_spots, ib, ic, ivp, ivr, pass_speeds, redirect_speeds, *, model=None,
-             ok_b=None, ok_c=None, legs=(0.0, np.inf), min_clear: float = 0.0, shots: np.ndarray | None = None):
+             ok_b=None, ok_c=None, legs=(0.0, np.inf), min_clear: float = 0.0, shots: np.ndarray | None = None,
+             arrive: bool = False):
     """(P (N,), features (N, len(FEATURES_123)), rated) of N candidates: B at ``b_spots[ib[n]]``, C at
     ``c_spots[ic[n]]``, A's kick ``pass_speeds[ivp[n]]``, B's ``redirect_speeds[ivr[n]]`` [m/s]; with
     an empty ``ivr``, every (ib, ic, ivp) at every redirect speed (N = len(ib) x len(redirect_speeds),
@@ -651,13 +654,14 @@ def rate_123(scene: Scene, a, b_spots, c_spots, ib, ic, ivp, ivr, pass_speeds, r
     rated = _kernel_123(np.asarray(a, dtype=float).reshape(2), b_spots, c_spots, *idx,
                 np.ascontiguousarray(pass_speeds, dtype=float).reshape(-1),
                 redirect_speeds, shots, scene.ball, scene.opp,
-                scene.rob, scene.keeper, scene.goal, scene.r_obs, scene.shot_speed, ok_b, ok_c, float(legs[0]), float(legs[1]), float(min_clear),
+                scene.rob, scene.keeper, scene.goal, scene.r_obs, scene.shot_speed, ok_b, ok_c, float(legs[0]), float(legs[1]),
+                        float(min_clear), bool(arrive),
                         *_weights(model, len(FEATURES_123)), out, P)
     return P, out, int(rated)
 
 
 def rate_direct(scene: Scene, a, c_spots, ic, ivp, pass_speeds, *, model=None, ok_c=None, legs=(0.0, np.inf),
-                shots: np.ndarray | None = None):
+                shots: np.ndarray | None = None, arrive: bool = False):
     """(P (N,), features (N, len(FEATURES_DIRECT)), rated) of N direct passes to ``c_spots[ic[n]]`` at
     ``pass_speeds[ivp[n]]`` (as ``rate_123``)."""
     c_spots = _pts(c_spots)
@@ -670,7 +674,8 @@ def rate_direct(scene: Scene, a, c_spots, ic, ivp, pass_speeds, *, model=None, o
     P = np.empty(n)
     rated = _kernel_direct(np.asarray(a, dtype=float).reshape(2), c_spots, ic, ivp,
                    np.ascontiguousarray(pass_speeds, dtype=float).reshape(-1), shots, scene.ball, scene.opp, scene.rob,
-                           scene.keeper, scene.goal, scene.r_obs, scene.shot_speed, ok_c, float(legs[0]), float(legs[1]), *_weights(model, len(FEATURES_DIRECT)), out, P)
+                           scene.keeper, scene.goal, scene.r_obs, scene.shot_speed, ok_c, float(legs[0]), float(legs[1]),
+                           bool(arrive), *_weights(model, len(FEATURES_DIRECT)), out, P)
     return P, out, int(rated)
 
 

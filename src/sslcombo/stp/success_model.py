@@ -38,6 +38,10 @@ class PlayModel:
     scale: np.ndarray  #: (F,)
     coef: np.ndarray  #: (F,)
     intercept: float
+    #: (len(raw features),) the range of each raw feature in the fit's data: a feature is clipped
+    #: to it before the logistic, so the model never extrapolates beyond its trials (None: no limit)
+    lo: np.ndarray | None = None
+    hi: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         raw = PLAY_FEATURES.get(self.play)
@@ -55,6 +59,15 @@ class PlayModel:
             raise ConfigError(f"success model ({self.play}): scales must be > 0")
         if not math.isfinite(self.intercept):
             raise ConfigError(f"success model ({self.play}): intercept must be finite, got {self.intercept!r}")
+        n_raw = len(raw)
+        for name, inf in (("lo", -np.inf), ("hi", np.inf)):
+            v = getattr(self, name)
+            v = np.full(n_raw, inf) if v is None else np.asarray(v, dtype=float)
+            if v.shape != (n_raw,) or np.any(np.isnan(v)):
+                raise ConfigError(f"success model ({self.play}): {name} must be {n_raw} numbers, got shape {v.shape}")
+            object.__setattr__(self, name, np.ascontiguousarray(v))
+        if np.any(self.lo > self.hi):
+            raise ConfigError(f"success model ({self.play}): a feature range has lo > hi")
         # the standardisation folded into the weights: z = raw @ w_raw + (raw[:, sq] ** 2) @ w_sq + w0
         w = self.coef / self.scale
         object.__setattr__(self, "w_raw", np.ascontiguousarray(w[:len(raw)]))
@@ -81,6 +94,7 @@ class PlayModel:
         names = PLAY_FEATURES[self.play]
         if raw.ndim != 2 or raw.shape[1] != len(names):
             raise ConfigError(f"success model ({self.play}) needs features of shape (N, {len(names)}), got {raw.shape}")
+        raw = np.clip(raw, self.lo, self.hi)
         sq = raw[:, self.sq_idx]
         z = raw @ self.w_raw + (sq * sq) @ self.w_sq + self.w0
         return 1.0 / (1.0 + np.exp(-np.clip(z, -40.0, 40.0)))
@@ -88,7 +102,9 @@ class PlayModel:
     def to_dict(self) -> dict:
         return {"play": self.play, "features": list(PLAY_FEATURES[self.play]), "squares": list(self.squares),
                 "mean": self.mean.tolist(), "scale": self.scale.tolist(), "coef": self.coef.tolist(),
-                "intercept": float(self.intercept)}
+                "intercept": float(self.intercept),
+                "lo": [float(v) if np.isfinite(v) else None for v in self.lo],
+                "hi": [float(v) if np.isfinite(v) else None for v in self.hi]}
 
 
 @dataclass(frozen=True)
@@ -120,11 +136,16 @@ def from_dict(d: dict, where: str = "<dict>") -> SuccessModel:
                               f"this code computes {list(PLAY_FEATURES.get(k, ()))}; fit it again")
         plays[k] = PlayModel(k, tuple(m["squares"]), np.asarray(m["mean"], dtype=float),
                              np.asarray(m["scale"], dtype=float), np.asarray(m["coef"], dtype=float),
-                             float(m["intercept"]))
+                             float(m["intercept"]), _bound(m.get("lo"), -np.inf), _bound(m.get("hi"), np.inf))
     missing = set(PLAY_FEATURES) - set(plays)
     if missing:
         raise ConfigError(f"{where}: the success model lacks the plays {sorted(missing)}")
     return SuccessModel(plays, dict(d.get("meta") or {}))
+
+
+def _bound(v, inf: float):
+    """A feature range from JSON (None entries: no limit)."""
+    return None if v is None else np.array([inf if x is None else float(x) for x in v], dtype=float)
 
 
 def load_success_model(path: str | Path | None = None) -> SuccessModel:
