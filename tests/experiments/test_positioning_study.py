@@ -61,7 +61,13 @@ def test_fit_beats_a_constant_rate_on_data_it_can_explain():
     model, rep = fit_play("direct-pass", X, y)
     assert rep["train"] + rep["held_out"] == len(recs)
     assert rep["brier"] < rep["brier_constant"]
-    assert rep["coefficients"]["margin_ac"] > 0
+    assert rep["components"]["all"]["coefficients"]["margin_ac"] > 0
+    # one component per defence, weighted by its share: the mixture is what the AI predicts
+    defence = np.where(np.arange(len(recs)) % 4 == 0, "stationary", "active")
+    mix, rep2 = fit_play("direct-pass", X, y, defence)
+    assert mix.labels == ("active", "stationary") and mix.weights == pytest.approx([0.75, 0.25], abs=0.02)
+    assert np.allclose(mix.predict(X), mix.weights @ mix.predict_each(X))
+    assert set(rep2["components"]) == {"active", "stationary"}
     assert brier(np.array([1.0, 0.0]), np.array([1, 0])) == 0.0
     bins = reliability(np.array([0.05, 0.1, 0.95]), np.array([0, 0, 1]))
     assert [b["n"] for b in bins] == [2, 1]

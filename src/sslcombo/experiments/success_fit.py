@@ -23,7 +23,7 @@ from ..geometry.field import load_field
 from ..profiles import load_robot_profile
 from ..runner.setup import BALL_GAP
 from ..stp.success_features import Scene, features_123, features_direct
-from ..stp.success_model import PLAY_FEATURES, PlayModel, SuccessModel
+from ..stp.success_model import PLAY_FEATURES, PlayMix, PlayModel, SuccessModel
 from ..world.ball_model import load_ball
 from .stats import wilson
 
@@ -76,15 +76,16 @@ def trial_features(rec: dict) -> tuple[str, np.ndarray, int]:
 
 
 def dataset(records) -> dict:
-    """{play: (X raw (N, F), y (N,), names (N,))}, in the records' order."""
+    """{play: (X raw (N, F), y (N,), names (N,), defences (N,))}, in the records' order."""
     rows: dict[str, list] = {p: [] for p in PLAY_FEATURES}
     for r in records:
         play, f, y = trial_features(r)
-        rows[play].append((f, y, r["name"]))
+        rows[play].append((f, y, r["name"], str((r.get("extra") or {}).get("defence", ""))))
     out = {}
     for p, rs in rows.items():
         if rs:
-            out[p] = (np.array([x[0] for x in rs]), np.array([x[1] for x in rs]), [x[2] for x in rs])
+            out[p] = (np.array([x[0] for x in rs]), np.array([x[1] for x in rs]), [x[2] for x in rs],
+                      np.array([x[3] for x in rs]))
     return out
 
 
@@ -139,10 +140,50 @@ def _predict(Z: np.ndarray, w: np.ndarray, b: float) -> np.ndarray:
     return 1.0 / (1.0 + np.exp(-np.clip(Z @ w + b, -40.0, 40.0)))
 
 
-def fit_play(play: str, X: np.ndarray, y: np.ndarray, holdout: float = HOLDOUT) -> tuple[PlayModel, dict]:
-    """Fit one play on the first (1 - holdout) trials; score the rest."""
+def _component(play: str, X: np.ndarray, y: np.ndarray) -> tuple[PlayModel, dict]:
+    """One logistic regression (the L2 strength by cross-validated Brier score) on (X, y); with
+    fewer than two trials of either outcome, the smoothed constant rate instead."""
     from sklearn.model_selection import StratifiedKFold  # the fit only: the AI evaluates with numpy
 
+    raw_names = PLAY_FEATURES[play]
+    idx = [raw_names.index(q) for q in SQUARES[play]]
+    D = np.concatenate([X, X[:, idx] ** 2], axis=1)
+    mean = D.mean(axis=0)
+    scale = D.std(axis=0)
+    scale = np.where(scale > 1e-9, scale, 1.0)
+    Z = (D - mean) / scale
+    k = int(min(y.sum(), y.size - y.sum()))
+    if k < 2:
+        rate = (y.sum() + 0.5) / (y.size + 1.0)
+        return PlayModel(play, SQUARES[play], mean, scale, np.zeros(D.shape[1]), float(np.log(rate / (1 - rate))),
+                         X.min(axis=0), X.max(axis=0)), {"regularisation_C": None, "constant": True}
+    folds = list(StratifiedKFold(n_splits=max(2, min(FOLDS, k)), shuffle=True, random_state=0).split(Z, y))
+    signs = np.array([SIGNS.get(f, 0) if f not in SQUARES[play] else 0 for f in raw_names] + [0] * len(idx))
+
+    def cv_brier(c: float) -> float:
+        errs = []
+        for tr, va in folds:
+            w, b = logistic_fit(Z[tr], y[tr], c, signs)
+            errs.append(brier(_predict(Z[va], w, b), y[va]))
+        return float(np.mean(errs))
+
+    cv = {c: cv_brier(c) for c in REGULARISATION}
+    best_c = min(cv, key=cv.get)
+    w, b = logistic_fit(Z, y, best_c, signs)
+    model = PlayModel(play, SQUARES[play], mean, scale, w.astype(float), b, X.min(axis=0), X.max(axis=0))
+    return model, {"regularisation_C": best_c, "cv_brier": {str(c): v for c, v in cv.items()}}
+
+
+def _scores(p: np.ndarray, y: np.ndarray, base: float) -> dict:
+    return {"brier": brier(p, y), "brier_constant": brier(np.full(y.size, base), y),
+            "log_loss": log_loss(p, y), "log_loss_constant": log_loss(np.full(y.size, base), y)}
+
+
+def fit_play(play: str, X: np.ndarray, y: np.ndarray, defence=None, holdout: float = HOLDOUT) -> tuple[PlayMix, dict]:
+    """Fit one play on the first (1 - holdout) trials, one component per defence (``defence``: the
+    trials' defence labels; None: one component), weighted by each defence's share of them; score
+    the rest with the mixture (what the AI predicts, not knowing the defence) and each component
+    on its own defence's held-out trials."""
     n = X.shape[0]
     n_test = int(round(holdout * n))
     n_train = n - n_test
@@ -151,42 +192,30 @@ def fit_play(play: str, X: np.ndarray, y: np.ndarray, holdout: float = HOLDOUT) 
     if len(set(y[:n_train].tolist())) < 2:
         raise ConfigError(f"success model ({play}): the training trials are all {'successes' if y[0] else 'failures'}; "
                           f"run more trials")
-    raw_names = PLAY_FEATURES[play]
-    idx = [raw_names.index(s) for s in SQUARES[play]]
-    D = np.concatenate([X, X[:, idx] ** 2], axis=1)
-    mean = D[:n_train].mean(axis=0)
-    scale = D[:n_train].std(axis=0)
-    scale = np.where(scale > 1e-9, scale, 1.0)
-    Z = (D - mean) / scale
-    Zt, yt = Z[:n_train], y[:n_train]
-    k = max(2, min(FOLDS, int(min(yt.sum(), n_train - yt.sum()))))
-    folds = list(StratifiedKFold(n_splits=k, shuffle=True, random_state=0).split(Zt, yt))
-
-    signs = np.array([SIGNS.get(f, 0) if f not in SQUARES[play] else 0 for f in raw_names] + [0] * len(idx))
-
-    def cv_brier(c: float) -> float:
-        errs = []
-        for tr, va in folds:
-            w, b = logistic_fit(Zt[tr], yt[tr], c, signs)
-            errs.append(brier(_predict(Zt[va], w, b), yt[va]))
-        return float(np.mean(errs))
-
-    cv = {c: cv_brier(c) for c in REGULARISATION}
-    best_c = min(cv, key=cv.get)
-    w, b = logistic_fit(Zt, yt, best_c, signs)
-    model = PlayModel(play, SQUARES[play], mean, scale, w.astype(float), b,
-                      X[:n_train].min(axis=0), X[:n_train].max(axis=0))
-    p_test = model.predict(X[n_train:])
-    y_test = y[n_train:]
+    defence = np.full(n, "") if defence is None else np.asarray(defence)
+    labels = sorted(set(defence[:n_train].tolist()))
+    comps, infos, weights = [], {}, []
+    for lab in labels:
+        m = defence[:n_train] == lab
+        c, info = _component(play, X[:n_train][m], y[:n_train][m])
+        comps.append(c)
+        weights.append(m.sum() / n_train)
+        infos[lab or "all"] = {**info, "train": int(m.sum()), "train_success_rate": float(y[:n_train][m].mean()),
+                               "coefficients": dict(zip(c.columns, map(float, c.coef)))}
+    model = PlayMix(play, tuple(comps), np.array(weights), tuple(labels))
+    X_test, y_test = X[n_train:], y[n_train:]
+    p_test = model.predict(X_test)
     base = float(y[:n_train].mean())
+    for lab, c in zip(labels, comps):
+        m = defence[n_train:] == lab
+        if m.any():
+            infos[lab or "all"]["held_out"] = int(m.sum())
+            infos[lab or "all"].update(_scores(c.predict(X_test[m]), y_test[m], infos[lab or "all"]["train_success_rate"]))
     report = {
         "trials": n, "train": n_train, "held_out": n_test,
         "train_success_rate": base, "held_out_success_rate": float(y_test.mean()),
-        "brier": brier(p_test, y_test), "brier_constant": brier(np.full(n_test, base), y_test),
-        "log_loss": log_loss(p_test, y_test), "log_loss_constant": log_loss(np.full(n_test, base), y_test),
-        "reliability": reliability(p_test, y_test),
-        "coefficients": dict(zip(model.columns, map(float, model.coef))),
-        "regularisation_C": best_c, "cv_brier": {str(c): v for c, v in cv.items()},
+        **_scores(p_test, y_test, base), "reliability": reliability(p_test, y_test),
+        "mixture": {lab or "all": float(w) for lab, w in zip(labels, weights)}, "components": infos,
     }
     report["brier_skill"] = 1.0 - report["brier"] / report["brier_constant"] if report["brier_constant"] > 0 else None
     return model, report
@@ -199,9 +228,9 @@ def fit(records, holdout: float = HOLDOUT, meta: dict | None = None) -> tuple[Su
     for play in PLAY_FEATURES:
         if play not in data:
             raise ConfigError(f"no trials of the play {play!r} to fit the success model on")
-        X, y, _ = data[play]
-        plays[play], reports[play] = fit_play(play, X, y, holdout)
-    m = {**(meta or {}), "held_out": {k: {kk: v for kk, v in r.items() if kk != "coefficients"}
+        X, y, _, defence = data[play]
+        plays[play], reports[play] = fit_play(play, X, y, defence, holdout)
+    m = {**(meta or {}), "held_out": {k: {kk: v for kk, v in r.items() if kk != "components"}
                                       for k, r in reports.items()}}
     return SuccessModel(plays, m), reports
 

@@ -374,21 +374,25 @@ def _seg_dist2(px, py, sx, sy, ex, ey):
 
 
 @nb.njit(cache=True, fastmath=FAST, error_model="numpy", inline="always")
-def _logistic(row, w_raw, w_sq, sq_idx, w0, f_lo, f_hi):
-    """The model's P of a row, each feature clipped to the range of the fit's data [f_lo, f_hi]."""
-    z = w0
-    for k in range(w_raw.shape[0]):
-        z += min(max(row[k], f_lo[k]), f_hi[k]) * w_raw[k]
-    for q in range(sq_idx.shape[0]):
-        v = min(max(row[sq_idx[q]], f_lo[sq_idx[q]]), f_hi[sq_idx[q]])
-        z += v * v * w_sq[q]
-    z = min(max(z, -40.0), 40.0)
-    return 1.0 / (1.0 + math.exp(-z))
+def _logistic(row, w_raw, w_sq, sq_idx, w0, f_lo, f_hi, mix):
+    """The model's P of a row: sum over components k of mix[k] x the logistic of component k
+    (weights w_raw[k], w_sq[k], w0[k]), each feature clipped to that component's data range."""
+    p = 0.0
+    for c in range(mix.shape[0]):
+        z = w0[c]
+        for k in range(w_raw.shape[1]):
+            z += min(max(row[k], f_lo[c, k]), f_hi[c, k]) * w_raw[c, k]
+        for q in range(sq_idx.shape[0]):
+            v = min(max(row[sq_idx[q]], f_lo[c, sq_idx[q]]), f_hi[c, sq_idx[q]])
+            z += v * v * w_sq[c, q]
+        z = min(max(z, -40.0), 40.0)
+        p += mix[c] / (1.0 + math.exp(-z))
+    return p
 
 
 @nb.njit(cache=True, fastmath=FAST, error_model="numpy")
 def _kernel_123(a, B, C, ib, ic, ivp, ivr, VP, VR, shots, ball, opp, rob, keeper, goal, r_obs, shot_speed, ok_b,
-                ok_c, lo, hi, min_clear, arrive, w_raw, w_sq, sq_idx, w0, f_lo, f_hi, out, P):
+                ok_c, lo, hi, min_clear, arrive, w_raw, w_sq, sq_idx, w0, f_lo, f_hi, mix, out, P):
     """Features (out) and P(success) (P; -1: breaks a rule) per candidate; returns how many were
     rated in full (features and P computed; the own-clearance rule may then still reject them).
 
@@ -465,7 +469,7 @@ def _kernel_123(a, B, C, ib, ic, ivp, ivr, VP, VR, shots, ball, opp, rob, keeper
                 y_last = y_kick
             else:
                 _no_keeper(shots[j], row, k0)
-            p = _logistic(row, w_raw, w_sq, sq_idx, w0, f_lo, f_hi)
+            p = _logistic(row, w_raw, w_sq, sq_idx, w0, f_lo, f_hi, mix)
             rated += 1
             # the rules on a rated candidate: no teammate in the ball's way, and (``arrive``) the
             # ball reaches B and C before it stops
@@ -475,7 +479,7 @@ def _kernel_123(a, B, C, ib, ic, ivp, ivr, VP, VR, shots, ball, opp, rob, keeper
 
 @nb.njit(cache=True, fastmath=FAST, error_model="numpy")
 def _kernel_direct(a, C, ic, ivp, VP, shots, ball, opp, rob, keeper, goal, r_obs, shot_speed, ok_c, lo, hi, arrive,
-                   w_raw, w_sq, sq_idx, w0, f_lo, f_hi, out, P):
+                   w_raw, w_sq, sq_idx, w0, f_lo, f_hi, mix, out, P):
     tbuf = np.empty(SAMPLES)
     goal_y = 0.5 * (goal[1] + goal[2])
     k0 = 8
@@ -505,7 +509,7 @@ def _kernel_direct(a, C, ic, ivp, VP, shots, ball, opp, rob, keeper, goal, r_obs
                          shot_speed, row, k0)
         else:
             _no_keeper(shots[j], row, k0)
-        P[n] = -1.0 if arrive and t_c >= 10.0 else _logistic(row, w_raw, w_sq, sq_idx, w0, f_lo, f_hi)
+        P[n] = -1.0 if arrive and t_c >= 10.0 else _logistic(row, w_raw, w_sq, sq_idx, w0, f_lo, f_hi, mix)
         rated += 1
     return rated
 
@@ -622,11 +626,21 @@ def shot_terms(scene: Scene, c) -> np.ndarray:
 
 
 def _weights(model, n_raw: int):
-    """(w_raw, w_sq, sq_idx, w0, feature low, feature high) for the kernels (no model: P = 0.5)."""
+    """The kernels' (w_raw (K, F), w_sq (K, Q), sq_idx, w0 (K,), feature low (K, F), high (K, F),
+    mixture weights (K,)) of a ``PlayModel`` or ``PlayMix`` (no model: P = 0.5)."""
     if model is None:
-        return (np.zeros(n_raw), np.zeros(0), np.zeros(0, dtype=np.int64), 0.0, np.full(n_raw, -np.inf),
-                np.full(n_raw, np.inf))
-    return model.w_raw, model.w_sq, model.sq_idx, float(model.w0), model.lo, model.hi
+        return (np.zeros((1, n_raw)), np.zeros((1, 0)), np.zeros(0, dtype=np.int64), np.zeros(1),
+                np.full((1, n_raw), -np.inf), np.full((1, n_raw), np.inf), np.ones(1))
+    cached = getattr(model, "_kernel_weights", None)
+    if cached is not None:
+        return cached
+    comps = model.components if hasattr(model, "components") else (model,)
+    mix = model.weights if hasattr(model, "components") else np.ones(1)
+    out = (np.ascontiguousarray([c.w_raw for c in comps]), np.ascontiguousarray([c.w_sq for c in comps]).reshape(
+        len(comps), -1), comps[0].sq_idx, np.array([c.w0 for c in comps]), np.ascontiguousarray([c.lo for c in comps]),
+        np.ascontiguousarray([c.hi for c in comps]), np.ascontiguousarray(mix, dtype=float))
+    object.__setattr__(model, "_kernel_weights", out)
+    return out
 
 
 def rate_123(scene: Scene, a, b_spots, c_spots, ib, ic, ivp, ivr, pass_speeds, redirect_speeds, *, model=None,

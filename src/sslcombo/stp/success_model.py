@@ -1,7 +1,8 @@
 """The success model: P(success | features) of the 1-2-3 shoot and of the direct pass, in numpy.
 
-A logistic regression per play on the features of ``stp.success_features`` and the squares of
-some of them, standardised (``(x - mean) / scale``). It is fitted offline on our own Monte Carlo
+A logistic regression per play and defence on the features of ``stp.success_features`` and the
+squares of some of them (a ``PlayMix`` of them, weighted by a prior over how the defence
+behaves, since the AI cannot tell before the play), standardised (``(x - mean) / scale``). It is fitted offline on our own Monte Carlo
 trials (``sslcombo study success-model``, ``experiments.success_fit``) and shipped as a small JSON
 file in the package data (``data/success_model.json``): feature names, means, scales,
 coefficients, intercept, and how it was made (command, trials, seed, code hash, held-out Brier
@@ -108,10 +109,52 @@ class PlayModel:
 
 
 @dataclass(frozen=True)
+class PlayMix:
+    """One play's model as a mixture over how the defence behaves: P = sum_k weight_k P_k, each
+    P_k a ``PlayModel`` fitted on the trials against one defence (``labels``: "stationary",
+    "active"). The AI cannot tell the defences apart before the play, so it plans against all of
+    them, weighted by ``weights`` (the share of each in the fit's trials: a prior a team could
+    update from what it sees the opponents do)."""
+
+    play: str
+    components: tuple  #: PlayModel per defence, all with the same features and squares
+    weights: np.ndarray  #: (K,) > 0, summing to 1
+    labels: tuple = ()
+
+    def __post_init__(self) -> None:
+        w = np.asarray(self.weights, dtype=float).reshape(-1)
+        if len(self.components) == 0 or w.shape != (len(self.components),):
+            raise ConfigError(f"success model ({self.play}): {len(self.components)} components but weights {w.tolist()}")
+        if not (np.all(np.isfinite(w)) and np.all(w > 0) and abs(float(w.sum()) - 1.0) < 1e-6):
+            raise ConfigError(f"success model ({self.play}): mixture weights must be > 0 and sum to 1, got {w.tolist()}")
+        if any(c.play != self.play or c.squares != self.components[0].squares for c in self.components):
+            raise ConfigError(f"success model ({self.play}): components must share the play and the squares")
+        object.__setattr__(self, "weights", w)
+
+    def predict(self, raw: np.ndarray) -> np.ndarray:
+        return sum(w * c.predict(raw) for w, c in zip(self.weights, self.components))
+
+    def predict_each(self, raw: np.ndarray) -> np.ndarray:
+        """(K, N): each component's P."""
+        return np.array([c.predict(raw) for c in self.components])
+
+    def to_dict(self) -> dict:
+        return {"play": self.play, "features": list(PLAY_FEATURES[self.play]),
+                "components": [{"defence": lab, "weight": float(w), **c.to_dict()}
+                               for lab, w, c in zip(self.labels or [""] * len(self.components), self.weights,
+                                                    self.components)]}
+
+
+def as_mix(m) -> PlayMix:
+    """A ``PlayModel`` as a one-component mixture (a ``PlayMix`` as it is)."""
+    return m if isinstance(m, PlayMix) else PlayMix(m.play, (m,), np.ones(1), ("",))
+
+
+@dataclass(frozen=True)
 class SuccessModel:
     """Both plays' models and how they were made."""
 
-    plays: dict  #: play -> PlayModel
+    plays: dict  #: play -> PlayMix (or a single PlayModel)
     meta: dict = field(default_factory=dict)  #: command, trials, seed, code hash, Brier scores
 
     def predict(self, play: str, raw: np.ndarray) -> np.ndarray:
@@ -134,13 +177,22 @@ def from_dict(d: dict, where: str = "<dict>") -> SuccessModel:
         if list(m.get("features", ())) != list(PLAY_FEATURES.get(k, ())):
             raise ConfigError(f"{where}: play {k!r} was fitted on features {m.get('features')}, "
                               f"this code computes {list(PLAY_FEATURES.get(k, ()))}; fit it again")
-        plays[k] = PlayModel(k, tuple(m["squares"]), np.asarray(m["mean"], dtype=float),
-                             np.asarray(m["scale"], dtype=float), np.asarray(m["coef"], dtype=float),
-                             float(m["intercept"]), _bound(m.get("lo"), -np.inf), _bound(m.get("hi"), np.inf))
+        if "components" in m:
+            comps = [_logistic_of(k, c) for c in m["components"]]
+            plays[k] = PlayMix(k, tuple(comps), np.array([float(c["weight"]) for c in m["components"]]),
+                               tuple(str(c.get("defence", "")) for c in m["components"]))
+        else:
+            plays[k] = _logistic_of(k, m)
     missing = set(PLAY_FEATURES) - set(plays)
     if missing:
         raise ConfigError(f"{where}: the success model lacks the plays {sorted(missing)}")
     return SuccessModel(plays, dict(d.get("meta") or {}))
+
+
+def _logistic_of(play: str, m: dict) -> PlayModel:
+    return PlayModel(play, tuple(m["squares"]), np.asarray(m["mean"], dtype=float), np.asarray(m["scale"], dtype=float),
+                     np.asarray(m["coef"], dtype=float), float(m["intercept"]), _bound(m.get("lo"), -np.inf),
+                     _bound(m.get("hi"), np.inf))
 
 
 def _bound(v, inf: float):
