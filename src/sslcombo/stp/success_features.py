@@ -68,6 +68,9 @@ FEATURES_123 = ("redirect_angle", "turn_c", "leg_ab", "leg_bc", "v_b", "v_c", "m
 FEATURES_DIRECT = ("turn_c", "leg_ac", "v_c", "margin_ac", "open_angle", "keeper_margin", "shot_distance", "t_ball",
                    "keeper_lag", "open_angle_kick", "keeper_react")
 N_KEEPER = 3  #: the keeper features, last in both lists
+#: the 1-2-3 columns that depend on the spots and A's kick only, and those that change with B's kick
+PAIR_COLS = (0, 1, 2, 3, 4, 6, 8, 10, 12)
+SPEED_COLS = (5, 7, 9, 11, 13, 14, 15)
 CLEAR_CAP = 1.0  #: [m] own_clearance is clipped to this
 MARGIN_CAP = 1.0  #: [s] margins are clipped to +- this (beyond it a pass is as safe / as lost as it gets)
 SAMPLES = 4  #: points per leg at which the margin is taken, besides the point nearest to each opponent
@@ -374,6 +377,17 @@ def _seg_dist2(px, py, sx, sy, ex, ey):
 
 
 @nb.njit(cache=True, fastmath=FAST, error_model="numpy", inline="always")
+def _z_part(row, cols, c, w_raw, w_full, f_lo, f_hi):
+    """Component c's logit terms of the columns ``cols`` of a row (clipped features, their squares
+    with ``w_full``: the square's weight per column, 0 without one)."""
+    z = 0.0
+    for k in cols:
+        v = min(max(row[k], f_lo[c, k]), f_hi[c, k])
+        z += v * (w_raw[c, k] + v * w_full[c, k])
+    return z
+
+
+@nb.njit(cache=True, fastmath=FAST, error_model="numpy", inline="always")
 def _logistic(row, w_raw, w_sq, sq_idx, w0, f_lo, f_hi, mix):
     """The model's P of a row: sum over components k of mix[k] x the logistic of component k
     (weights w_raw[k], w_sq[k], w0[k]), each feature clipped to that component's data range."""
@@ -403,6 +417,11 @@ def _kernel_123(a, B, C, ib, ic, ivp, ivr, VP, VR, shots, ball, opp, rob, keeper
     tn = np.empty(opp.shape[0])
     goal_y = 0.5 * (goal[1] + goal[2])
     k0 = 13
+    zp = np.empty(mix.shape[0])
+    w_full = np.zeros_like(w_raw)  # the squares' weights by column
+    for c in range(mix.shape[0]):
+        for q in range(sq_idx.shape[0]):
+            w_full[c, sq_idx[q]] += w_sq[c, q]
     rated = 0
     every = ivr.shape[0] == 0
     nvr = VR.shape[0] if every else 1
@@ -440,6 +459,8 @@ def _kernel_123(a, B, C, ib, ic, ivp, ivr, VP, VR, shots, ball, opp, rob, keeper
         r0[8] = shots[j, 0]
         r0[10] = shots[j, 4]
         r0[12] = min(clear, CLEAR_CAP)
+        for c in range(mix.shape[0]):  # the logit terms of the columns every redirect speed shares
+            zp[c] = w0[c] + _z_part(r0, PAIR_COLS, c, w_raw, w_full, f_lo, f_hi)
         y1, tgt, y_last = 0.0, 0.0, 0.0
         if keeper[0] >= 0.0:
             y1 = _keeper_move(keeper[2], _keeper_target(keeper, goal_y, a[0], a[1], bx, by), t_ab, rob)
@@ -469,7 +490,10 @@ def _kernel_123(a, B, C, ib, ic, ivp, ivr, VP, VR, shots, ball, opp, rob, keeper
                 y_last = y_kick
             else:
                 _no_keeper(shots[j], row, k0)
-            p = _logistic(row, w_raw, w_sq, sq_idx, w0, f_lo, f_hi, mix)
+            p = 0.0
+            for c in range(mix.shape[0]):
+                z = min(max(zp[c] + _z_part(row, SPEED_COLS, c, w_raw, w_full, f_lo, f_hi), -40.0), 40.0)
+                p += mix[c] / (1.0 + math.exp(-z))
             rated += 1
             # the rules on a rated candidate: no teammate in the ball's way, and (``arrive``) the
             # ball reaches B and C before it stops
