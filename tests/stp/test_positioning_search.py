@@ -181,3 +181,24 @@ def test_search_parameters_are_checked():
         SearchParams(pass_speeds=(2.0, -1.0))
     with pytest.raises(ConfigError, match="positioning"):
         PlayParams(positioning="nowhere")
+
+
+def test_compiled_rating_is_the_models_prediction_for_a_mixture():
+    from sslcombo.stp.success_features import rate_123
+    from sslcombo.stp.success_model import PlayMix
+
+    rng = np.random.default_rng(5)
+    comps = []
+    for k in range(2):
+        cols = len(FEATURES_123) + len(SQUARES["123"])
+        comps.append(PlayModel("123", SQUARES["123"], rng.normal(0, 0.5, cols), rng.uniform(0.5, 2, cols),
+                               rng.normal(0, 1, cols), float(rng.normal()), np.full(len(FEATURES_123), -0.5),
+                               np.full(len(FEATURES_123), 2.0)))
+    mix = PlayMix("123", tuple(comps), np.array([0.3, 0.7]), ("stationary", "active"))
+    B, C = rng.uniform([-2, -1.5], [2, 1.5], (20, 2)), rng.uniform([0.5, -1.5], [2, 1.5], (20, 2))
+    ib, ic, ivp = rng.integers(0, 20, 60), rng.integers(0, 20, 60), rng.integers(0, 4, 60)
+    p, f, rated = rate_123(scene([[2.33, 0.05], [1.0, 0.4]]), [-0.5, 0.0], B, C, ib, ic, ivp, np.zeros(0, np.int64),
+                           np.array([2.0, 2.5, 3.0, 3.5]), np.array([1.5, 2.5, 3.5]), model=mix)
+    assert rated == 180 and p.shape == (180,)
+    assert np.allclose(p, mix.predict(f), atol=1e-12)  # every row at every redirect speed, clipped like numpy
+    assert np.allclose(f[1::3, 2], f[0::3, 2])  # the spots' columns shared by the pair's rows
