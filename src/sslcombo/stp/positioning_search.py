@@ -260,7 +260,7 @@ class PositioningSearch:
         batches, rated = [], 0
         highs = np.array([[jb.size], [jc.size], [nvp]], dtype=float)
         n = int(math.ceil(target / nvr * min(sp.first_batch / max(self._yield, 0.2), 2.5)))
-        empty = np.zeros(0, dtype=np.int64)
+        empty = _NO_INDEX
         model = self.model.plays["123"]
         for _ in range(sp.batches):
             r = (self.rng.random((3, n)) * highs).astype(np.int64)  # uniform indices (faster than integers)
@@ -294,10 +294,13 @@ class PositioningSearch:
         return self.best_123
 
 
+_NO_INDEX = np.zeros(0, dtype=np.int64)  #: rate_123's ivr: every redirect speed
+
+
 def _slot(speeds: np.ndarray, n_grid: int, v: float) -> int:
     """The index of speed ``v`` in the grid ``speeds[:n_grid]``, else (written there) the extra last slot."""
-    hit = np.flatnonzero(speeds[:n_grid] == v)
-    if hit.size:
-        return int(hit[0])
+    for i in range(n_grid):
+        if speeds[i] == v:
+            return i
     speeds[-1] = v
     return speeds.size - 1
