@@ -12,8 +12,9 @@ C's spot, A's and B's kick speeds) and the best direct pass (C's spot, A's kick 
 - rules as constraints: inside the field by ``field_margin``, out of both defence areas, clear of
   every other robot, legs between ``PlayParams.min_pass`` and ``max_pass``, each robot able to
   reach its spot within ``travel_budget`` (the trapezoid time from rest with the robot profile),
-  C within ``max_shot`` of the goal (inside the model's training data), and our own robots off
-  the ball's path by ``min_clear``;
+  C within ``max_shot`` of the goal (inside the model's training data), our own robots off
+  the ball's path by ``min_clear``, and the ball reaching B and C before it stops; the model
+  itself holds each feature inside the range of its training data (no extrapolation);
 - warm start and hysteresis: the incumbent is rated again on the new world; a new best replaces
   it only if it is better by ``hysteresis`` (a probability), so the targets do not jitter
   between near-equal spots from frame to frame.
@@ -32,7 +33,7 @@ from ..errors import ConfigError
 from ..profiles import RobotProfile
 from ..world.ball_model import TwoPhaseBall
 from .params import PlayParams
-from .success_features import FEATURES_123, FEATURES_DIRECT, Scene, rate_123, rate_direct, shot_terms
+from .success_features import FEATURES_123, FEATURES_DIRECT, Scene, rate_123, rate_direct, shot_terms, spot_rules
 from .success_model import SuccessModel
 
 
@@ -130,6 +131,7 @@ class PositioningSearch:
         self._rated_direct = 0
         self._yield = 1.0  #: share of the drawn 1-2-3 pairs that were rated in full, last frame
         self._grids: dict = {}  #: the direct passes' index arrays, by (C spots, speeds, incumbent)
+        self._scene = None  #: (ids of the field, ball and profiles, the scene built from them)
         #: the pass speeds, and one slot for the direct pass's incumbent's
         self._direct_speeds = np.append(np.asarray(search.pass_speeds, dtype=float), 0.0)
         self._speeds_123 = (self._direct_speeds.copy(), np.append(np.asarray(search.redirect_speeds, dtype=float), 0.0))
@@ -151,17 +153,13 @@ class PositioningSearch:
             pts[0] = around
         return pts
 
-    def _allowed(self, field, spots, others, profile: RobotProfile) -> np.ndarray:
-        """The rules of a spot: inside the field, out of both defence areas, clear of ``others``."""
+    def _allowed(self, field, spots, start, others, profile: RobotProfile, centre, r_lo, r_hi) -> np.ndarray:
+        """The rules of each spot (``_spot_rules``) for a robot now at ``start``."""
         sp = self.search
-        m = profile.radius + sp.field_margin
-        ok = np.asarray(field.in_field(spots, margin=m), dtype=bool)
-        ok &= ~np.asarray(field.in_defense_area(spots, True, m), dtype=bool)
-        ok &= ~np.asarray(field.in_defense_area(spots, False, m), dtype=bool)
-        if len(others):
-            o = np.asarray(others, dtype=float).reshape(-1, 2)
-            d2 = (spots[:, None, 0] - o[None, :, 0]) ** 2 + (spots[:, None, 1] - o[None, :, 1]) ** 2
-            ok &= d2.min(axis=1) >= (2 * profile.radius + sp.clearance) ** 2
+        ok = np.empty(spots.shape[0], dtype=np.bool_)
+        spot_rules(spots, np.asarray(start, dtype=float), others, self._scene[1].area, profile.radius + sp.field_margin,
+                    (2 * profile.radius + sp.clearance) ** 2, profile.acceleration, profile.max_speed,
+                    sp.travel_budget, np.asarray(centre, dtype=float), float(r_lo), float(r_hi), ok)
         return ok
 
     # -- one frame --------------------------------------------------------------------------
@@ -176,7 +174,11 @@ class PositioningSearch:
         """
         sp = self.search
         a = np.asarray(ball_pos, dtype=float)
-        scene = Scene(field, opponents, ball, opponent_profile or profile, profile, self.params.shot_speed)
+        key = (id(field), id(ball), id(opponent_profile), id(profile))
+        if self._scene is None or self._scene[0] != key:  # the parts of the scene that stay from frame to frame
+            self._scene = (key, Scene(field, opponents, ball, opponent_profile or profile, profile,
+                                      self.params.shot_speed))
+        scene = self._scene[1].with_opponents(opponents)
         hl, hw = field.half_length, field.half_width
         c_box = ((max(-hl, a[0] - sp.c_behind), -hw), (hl, hw))
         inc = self.best_123 if "123" in plays else None
@@ -186,11 +188,8 @@ class PositioningSearch:
             C[-1] = self.best_direct.c
         with_b = "123" in plays and b_pos is not None
         B = self._spots(sp.b_spots, ((-hl, -hw), (hl, hw)), inc.b if inc is not None else None) if with_b else C[:0]
-        ok = self._allowed(field, np.concatenate([C, B]), others, profile)
-        ok_c, ok_b = ok[:C.shape[0]], ok[C.shape[0]:]
-        ok_c &= travel_time(np.asarray(c_pos, dtype=float), C, profile) <= sp.travel_budget
-        g = field.their_goal
-        ok_c &= (C[:, 0] - g[0]) ** 2 + (C[:, 1] - g[1]) ** 2 <= sp.max_shot ** 2
+        others = np.ascontiguousarray(np.asarray(others, dtype=float).reshape(-1, 2))
+        ok_c = self._allowed(field, C, c_pos, others, profile, field.their_goal, 0.0, sp.max_shot)
         shots = shot_terms(scene, C)
         out = {}
         rated = 0
@@ -198,10 +197,7 @@ class PositioningSearch:
             out["direct-pass"] = self._direct(scene, a, C, ok_c, shots)
             rated = self._rated_direct
         if with_b:
-            ok_b &= travel_time(np.asarray(b_pos, dtype=float), B, profile) <= sp.travel_budget
-            lo, hi = self._legs()
-            d_ab2 = (B[:, 0] - a[0]) ** 2 + (B[:, 1] - a[1]) ** 2
-            ok_b &= (d_ab2 >= lo * lo) & (d_ab2 <= hi * hi)  # the first leg depends on B's spot only
+            ok_b = self._allowed(field, B, b_pos, others, profile, a, *self._legs())  # the first leg: B's spot only
             out["123"] = self._one_two_three(scene, a, B, ok_b, C, ok_c, shots, max(sp.candidates - rated, 1))
         return out
 
@@ -231,7 +227,7 @@ class PositioningSearch:
             VP[n_v] = inc.pass_speed
             ic[-1] = 0 if (C[0, 0] == inc.c[0] and C[0, 1] == inc.c[1]) else n_c - 1
         P, F, rated = rate_direct(scene, a, C, ic, ivp, VP, model=self.model.plays["direct-pass"], ok_c=ok_c,
-                                  legs=self._legs(), shots=shots)
+                                  legs=self._legs(), shots=shots, arrive=True)
         self._rated_direct = rated
         incumbent = None
         if inc is not None and P[-1] >= 0:
@@ -244,12 +240,17 @@ class PositioningSearch:
         return self.best_direct
 
     def _one_two_three(self, scene: Scene, a, B, ok_b, C, ok_c, shots, target: int) -> Choice | None:
-        """The best 1-2-3 shoot among pairs drawn until at least ``target`` were rated in full."""
+        """The best 1-2-3 shoot among pairs drawn until at least ``target`` were rated in full; each
+        drawn (B spot, C spot, pass speed) is rated at every redirect speed (the spots' terms shared)."""
         sp = self.search
         inc = self.best_123
         VP, VR = self._speeds_123
-        if inc is not None:  # its speeds are the last entries; its spots are B[0] and C[0]
-            VP[-1], VR[-1] = inc.pass_speed, inc.redirect_speed
+        nvp = len(sp.pass_speeds)
+        ip_inc = ir_inc = 0
+        if inc is not None:  # its spots are B[0] and C[0]; its speeds are grid entries (else extra slots)
+            ip_inc, ir_inc = _slot(VP, nvp, inc.pass_speed), _slot(VR, len(sp.redirect_speeds), inc.redirect_speed)
+        VR = VR if ir_inc == VR.size - 1 else VR[:-1]
+        nvr = VR.size
         # pairs among the allowed spots only (the rules are checked per spot once)
         jb, jc = np.flatnonzero(ok_b), np.flatnonzero(ok_c)
         if jb.size == 0 or jc.size == 0:
@@ -257,33 +258,49 @@ class PositioningSearch:
             return None
         # the first batch from the last frame's yield (rated / drawn), so that one batch usually does
         batches, rated = [], 0
-        highs = np.array([[jb.size], [jc.size], [len(sp.pass_speeds)], [len(sp.redirect_speeds)]], dtype=float)
-        n = int(math.ceil(target * min(sp.first_batch / max(self._yield, 0.2), 5.0)))
+        highs = np.array([[jb.size], [jc.size], [nvp]], dtype=float)
+        n = int(math.ceil(target / nvr * min(sp.first_batch / max(self._yield, 0.2), 2.5)))
+        empty = _NO_INDEX
+        model = self.model.plays["123"]
         for _ in range(sp.batches):
-            r = (self.rng.random((4, n)) * highs).astype(np.int64)  # uniform indices (faster than integers)
-            ib, ic, ivp, ivr = jb[r[0]], jc[r[1]], r[2], r[3]
+            r = (self.rng.random((3, n)) * highs).astype(np.int64)  # uniform indices (faster than integers)
+            ib, ic, ivp = jb[r[0]], jc[r[1]], r[2]
             if inc is not None and not batches:  # the incumbent, rated exactly on this frame's world
-                ib[0], ic[0], ivp[0], ivr[0] = 0, 0, VP.size - 1, VR.size - 1
-            P, F, k_rated = rate_123(scene, a, B, C, ib, ic, ivp, ivr, VP, VR, model=self.model.plays["123"],
-                                     ok_b=ok_b, ok_c=ok_c, legs=self._legs(), min_clear=sp.min_clear, shots=shots)
-            batches.append((P, F, ib, ic, ivp, ivr))
+                ib[0], ic[0], ivp[0] = 0, 0, ip_inc
+            P, F, k_rated = rate_123(scene, a, B, C, ib, ic, ivp, empty, VP, VR, model=model, ok_b=ok_b, ok_c=ok_c,
+                                     legs=self._legs(), min_clear=sp.min_clear, shots=shots, arrive=True)
+            batches.append((P, F, ib, ic, ivp))
             rated += k_rated
-            self._yield = max(k_rated / n, 0.05)
+            # the yield, smoothed over frames: one frame's odd draw does not overshoot the next one
+            self._yield = 0.5 * self._yield + 0.5 * max(k_rated / (n * nvr), 0.05)
             if rated >= target or k_rated == 0:
                 break
-            n = int(math.ceil((target - rated) * n / k_rated * 1.1)) + 16  # the shortfall at this batch's yield
-        P0, F0 = batches[0][0], batches[0][1]
+            n = int(math.ceil((target - rated) * n / k_rated * 1.1)) + 4  # the shortfall at this batch's yield
         incumbent = None
-        if inc is not None and P0[0] >= 0:
-            incumbent = Choice("123", C[0].copy(), float(VP[-1]), float(P0[0]), B[0].copy(), float(VR[-1]),
-                               dict(zip(FEATURES_123, F0[0])), rated)
+        if inc is not None and batches[0][0][ir_inc] >= 0:
+            P0, F0 = batches[0][0], batches[0][1]
+            incumbent = Choice("123", C[0].copy(), float(VP[ip_inc]), float(P0[ir_inc]), B[0].copy(),
+                               float(VR[ir_inc]), dict(zip(FEATURES_123, F0[ir_inc])), rated)
         best = None
-        for P, F, ib, ic, ivp, ivr in batches:
+        for P, F, ib, ic, ivp in batches:
             k = int(np.argmax(P))
             if P[k] >= 0 and (best is None or P[k] > best.p):
-                best = Choice("123", C[ic[k]].copy(), float(VP[ivp[k]]), float(P[k]), B[ib[k]].copy(),
-                              float(VR[ivr[k]]), dict(zip(FEATURES_123, F[k])), rated)
+                q = k // nvr
+                best = Choice("123", C[ic[q]].copy(), float(VP[ivp[q]]), float(P[k]), B[ib[q]].copy(),
+                              float(VR[k % nvr]), dict(zip(FEATURES_123, F[k])), rated)
         self.best_123 = self._keep(best, incumbent)
-        if self.best_123 is not None:
+        if self.best_123 is not None and self.best_123.rated != rated:
             self.best_123 = replace(self.best_123, rated=rated)
         return self.best_123
+
+
+_NO_INDEX = np.zeros(0, dtype=np.int64)  #: rate_123's ivr: every redirect speed
+
+
+def _slot(speeds: np.ndarray, n_grid: int, v: float) -> int:
+    """The index of speed ``v`` in the grid ``speeds[:n_grid]``, else (written there) the extra last slot."""
+    for i in range(n_grid):
+        if speeds[i] == v:
+            return i
+    speeds[-1] = v
+    return speeds.size - 1

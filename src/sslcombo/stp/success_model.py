@@ -1,7 +1,8 @@
 """The success model: P(success | features) of the 1-2-3 shoot and of the direct pass, in numpy.
 
-A logistic regression per play on the features of ``stp.success_features`` and the squares of
-some of them, standardised (``(x - mean) / scale``). It is fitted offline on our own Monte Carlo
+A logistic regression per play and defence on the features of ``stp.success_features`` and the
+squares of some of them (a ``PlayMix`` of them, weighted by a prior over how the defence
+behaves, since the AI cannot tell before the play), standardised (``(x - mean) / scale``). It is fitted offline on our own Monte Carlo
 trials (``sslcombo study success-model``, ``experiments.success_fit``) and shipped as a small JSON
 file in the package data (``data/success_model.json``): feature names, means, scales,
 coefficients, intercept, and how it was made (command, trials, seed, code hash, held-out Brier
@@ -38,6 +39,10 @@ class PlayModel:
     scale: np.ndarray  #: (F,)
     coef: np.ndarray  #: (F,)
     intercept: float
+    #: (len(raw features),) the range of each raw feature in the fit's data: a feature is clipped
+    #: to it before the logistic, so the model never extrapolates beyond its trials (None: no limit)
+    lo: np.ndarray | None = None
+    hi: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         raw = PLAY_FEATURES.get(self.play)
@@ -55,6 +60,15 @@ class PlayModel:
             raise ConfigError(f"success model ({self.play}): scales must be > 0")
         if not math.isfinite(self.intercept):
             raise ConfigError(f"success model ({self.play}): intercept must be finite, got {self.intercept!r}")
+        n_raw = len(raw)
+        for name, inf in (("lo", -np.inf), ("hi", np.inf)):
+            v = getattr(self, name)
+            v = np.full(n_raw, inf) if v is None else np.asarray(v, dtype=float)
+            if v.shape != (n_raw,) or np.any(np.isnan(v)):
+                raise ConfigError(f"success model ({self.play}): {name} must be {n_raw} numbers, got shape {v.shape}")
+            object.__setattr__(self, name, np.ascontiguousarray(v))
+        if np.any(self.lo > self.hi):
+            raise ConfigError(f"success model ({self.play}): a feature range has lo > hi")
         # the standardisation folded into the weights: z = raw @ w_raw + (raw[:, sq] ** 2) @ w_sq + w0
         w = self.coef / self.scale
         object.__setattr__(self, "w_raw", np.ascontiguousarray(w[:len(raw)]))
@@ -81,6 +95,7 @@ class PlayModel:
         names = PLAY_FEATURES[self.play]
         if raw.ndim != 2 or raw.shape[1] != len(names):
             raise ConfigError(f"success model ({self.play}) needs features of shape (N, {len(names)}), got {raw.shape}")
+        raw = np.clip(raw, self.lo, self.hi)
         sq = raw[:, self.sq_idx]
         z = raw @ self.w_raw + (sq * sq) @ self.w_sq + self.w0
         return 1.0 / (1.0 + np.exp(-np.clip(z, -40.0, 40.0)))
@@ -88,14 +103,58 @@ class PlayModel:
     def to_dict(self) -> dict:
         return {"play": self.play, "features": list(PLAY_FEATURES[self.play]), "squares": list(self.squares),
                 "mean": self.mean.tolist(), "scale": self.scale.tolist(), "coef": self.coef.tolist(),
-                "intercept": float(self.intercept)}
+                "intercept": float(self.intercept),
+                "lo": [float(v) if np.isfinite(v) else None for v in self.lo],
+                "hi": [float(v) if np.isfinite(v) else None for v in self.hi]}
+
+
+@dataclass(frozen=True)
+class PlayMix:
+    """One play's model as a mixture over how the defence behaves: P = sum_k weight_k P_k, each
+    P_k a ``PlayModel`` fitted on the trials against one defence (``labels``: "stationary",
+    "active"). The AI cannot tell the defences apart before the play, so it plans against all of
+    them, weighted by ``weights`` (the share of each in the fit's trials: a prior a team could
+    update from what it sees the opponents do)."""
+
+    play: str
+    components: tuple  #: PlayModel per defence, all with the same features and squares
+    weights: np.ndarray  #: (K,) > 0, summing to 1
+    labels: tuple = ()
+
+    def __post_init__(self) -> None:
+        w = np.asarray(self.weights, dtype=float).reshape(-1)
+        if len(self.components) == 0 or w.shape != (len(self.components),):
+            raise ConfigError(f"success model ({self.play}): {len(self.components)} components but weights {w.tolist()}")
+        if not (np.all(np.isfinite(w)) and np.all(w > 0) and abs(float(w.sum()) - 1.0) < 1e-6):
+            raise ConfigError(f"success model ({self.play}): mixture weights must be > 0 and sum to 1, got {w.tolist()}")
+        if any(c.play != self.play or c.squares != self.components[0].squares for c in self.components):
+            raise ConfigError(f"success model ({self.play}): components must share the play and the squares")
+        object.__setattr__(self, "weights", w)
+
+    def predict(self, raw: np.ndarray) -> np.ndarray:
+        return sum(w * c.predict(raw) for w, c in zip(self.weights, self.components))
+
+    def predict_each(self, raw: np.ndarray) -> np.ndarray:
+        """(K, N): each component's P."""
+        return np.array([c.predict(raw) for c in self.components])
+
+    def to_dict(self) -> dict:
+        return {"play": self.play, "features": list(PLAY_FEATURES[self.play]),
+                "components": [{"defence": lab, "weight": float(w), **c.to_dict()}
+                               for lab, w, c in zip(self.labels or [""] * len(self.components), self.weights,
+                                                    self.components)]}
+
+
+def as_mix(m) -> PlayMix:
+    """A ``PlayModel`` as a one-component mixture (a ``PlayMix`` as it is)."""
+    return m if isinstance(m, PlayMix) else PlayMix(m.play, (m,), np.ones(1), ("",))
 
 
 @dataclass(frozen=True)
 class SuccessModel:
     """Both plays' models and how they were made."""
 
-    plays: dict  #: play -> PlayModel
+    plays: dict  #: play -> PlayMix (or a single PlayModel)
     meta: dict = field(default_factory=dict)  #: command, trials, seed, code hash, Brier scores
 
     def predict(self, play: str, raw: np.ndarray) -> np.ndarray:
@@ -118,13 +177,27 @@ def from_dict(d: dict, where: str = "<dict>") -> SuccessModel:
         if list(m.get("features", ())) != list(PLAY_FEATURES.get(k, ())):
             raise ConfigError(f"{where}: play {k!r} was fitted on features {m.get('features')}, "
                               f"this code computes {list(PLAY_FEATURES.get(k, ()))}; fit it again")
-        plays[k] = PlayModel(k, tuple(m["squares"]), np.asarray(m["mean"], dtype=float),
-                             np.asarray(m["scale"], dtype=float), np.asarray(m["coef"], dtype=float),
-                             float(m["intercept"]))
+        if "components" in m:
+            comps = [_logistic_of(k, c) for c in m["components"]]
+            plays[k] = PlayMix(k, tuple(comps), np.array([float(c["weight"]) for c in m["components"]]),
+                               tuple(str(c.get("defence", "")) for c in m["components"]))
+        else:
+            plays[k] = _logistic_of(k, m)
     missing = set(PLAY_FEATURES) - set(plays)
     if missing:
         raise ConfigError(f"{where}: the success model lacks the plays {sorted(missing)}")
     return SuccessModel(plays, dict(d.get("meta") or {}))
+
+
+def _logistic_of(play: str, m: dict) -> PlayModel:
+    return PlayModel(play, tuple(m["squares"]), np.asarray(m["mean"], dtype=float), np.asarray(m["scale"], dtype=float),
+                     np.asarray(m["coef"], dtype=float), float(m["intercept"]), _bound(m.get("lo"), -np.inf),
+                     _bound(m.get("hi"), np.inf))
+
+
+def _bound(v, inf: float):
+    """A feature range from JSON (None entries: no limit)."""
+    return None if v is None else np.array([inf if x is None else float(x) for x in v], dtype=float)
 
 
 def load_success_model(path: str | Path | None = None) -> SuccessModel:
