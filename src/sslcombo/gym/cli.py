@@ -81,15 +81,18 @@ def evaluate(env_name, policies, plants, episodes, seed, vision, field, keeper, 
               help="Environments in parallel (processes when > 1).")
 @click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True)
 @click.option("--keeper", type=click.Choice(["stationary", "active"]), default=None)
+@click.option("--residual", type=float, default=None,
+              help="Learn a correction of the hand-made skill bounded by this share of the limits (e.g. 0.3) "
+                   "instead of the whole action.")
 @click.option("--out", type=click.Path(dir_okay=False), required=True, help="The model file (.zip).")
-def train(env_name, algo, steps, plant, plants, n_envs, seed, keeper, out) -> None:
+def train(env_name, algo, steps, plant, plants, n_envs, seed, keeper, residual, out) -> None:
     """Train a policy with Stable-Baselines3 on CPU (needs the train extra)."""
     from .evaluate import env_id
     from .train import train as run
 
     try:
         rec = run(env_id(env_name), out, algo=algo, steps=steps, seed=seed, n_envs=n_envs, plants=plants,
-                  **_options(plant, None, None, keeper, env_name))
+                  residual=residual, **_options(plant, None, None, keeper, env_name))
     except SslComboError as exc:
         raise click.ClickException(str(exc)) from None
     rate = rec["last_episodes_success"]

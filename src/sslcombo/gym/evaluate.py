@@ -70,13 +70,16 @@ def evaluate(env_name: str, policy: str, *, episodes: int, seed: int, **options)
     eid = env_id(env_name)
     env = gymnasium.make(eid, plants=0, **options)
     pol = load_policy(policy, env)
+    if hasattr(pol, "wrap"):  # a trained model acts on the environment it was trained on (a residual one)
+        env = pol.wrap(env)
     t0 = time.perf_counter()
     runs = [run_episode(env, pol, seed + i) for i in range(episodes)]
     wall = time.perf_counter() - t0
     env.close()
     k = sum(r["success"] for r in runs)
     steps = sum(r["steps"] for r in runs)
-    return {"env": eid, "options": options, "policy": policy, "episodes": episodes, "seeds": [seed, seed + episodes - 1],
+    return {"env": eid, "options": options, "policy": policy, "residual": getattr(pol, "residual", None),
+            "episodes": episodes, "seeds": [seed, seed + episodes - 1],
             "success": k, "rate": k / episodes, "ci95": list(wilson(k, episodes)),
             "outcomes": dict(Counter(r["failure"] or "success" for r in runs)),
             "mean_return": sum(r["return"] for r in runs) / episodes, "steps": steps, "wall_s": wall,
