@@ -1,6 +1,6 @@
 """The Gymnasium environments (issue 19): the checker passes, seeded rollouts repeat, the vector
-API on processes works, observations are our world model's, the hand-made skill can succeed and
-a robot standing still cannot, and bad options and actions are refused by name."""
+API on processes works, an action repeated k times is k steps, observations are our world model's, the hand-made skill can succeed and
+a robot standing still cannot (and the residual wrapper without a correction is that skill), and bad options and actions are refused by name."""
 
 import math
 import warnings
@@ -14,6 +14,7 @@ import sslcombo.gym  # noqa: F401  (registers the environments)
 from sslcombo.errors import ConfigError, InputError, StateError
 from sslcombo.gym import OneTwoThreeEnv, RedirectEnv
 from sslcombo.gym.policies import make_policy
+from sslcombo.gym.residual import ResidualAction
 from sslcombo.kick_model import RedirectModel
 from sslcombo.world.ball_model import load_ball
 
@@ -54,6 +55,30 @@ def test_a_seeded_rollout_repeats_bit_for_bit(env_id):
     assert a[1] == b[1] and a[2] == b[2]
     c = _rollout(env_id, 8, 5, plant="varied", plants=2)
     assert not np.array_equal(a[0][0], c[0][0])  # another seed, another episode
+
+
+def test_an_action_repeated_k_times_is_k_steps_of_the_same_action():
+    one = gymnasium.make("sslcombo/Redirect-v0", plant="varied", plants=2)
+    three = gymnasium.make("sslcombo/Redirect-v0", plant="varied", plants=2, action_repeat=3)
+    o1, _ = one.reset(seed=9)
+    o3, _ = three.reset(seed=9)
+    rng = np.random.default_rng(9)
+    for _ in range(40):  # 1.2 s: through A's wait and its pass (the world model skipped in between)
+        a = rng.uniform(-1, 1, 3).astype(np.float32)
+        total = 0.0
+        for _ in range(3):
+            o1, r, term, trunc, i1 = one.step(a)
+            total += r
+            if term or trunc:
+                break
+        o3, r3, term3, trunc3, i3 = three.step(a)
+        np.testing.assert_array_equal(o1, o3)
+        assert (total, term, trunc, i1["t"]) == (r3, term3, trunc3, i3["t"])
+        if term or trunc:
+            break
+    assert three.unwrapped.step_dt == pytest.approx(0.03)
+    with pytest.raises(ConfigError, match="action_repeat"):
+        RedirectEnv(action_repeat=0)
 
 
 def test_the_vector_api_runs_on_processes_and_matches_single_environments():
@@ -97,7 +122,7 @@ def test_observations_are_our_world_models_not_the_truth_and_the_ai_keeps_nomina
 
 def test_the_hand_made_skill_redirects_and_standing_still_does_not():
     env = gymnasium.make("sslcombo/Redirect-v0", plant="exact")
-    wins = {}
+    wins, returns = {}, {}
     for name in ("hand-made", "still"):
         policy = make_policy(name, env)
         wins[name] = 0
@@ -109,10 +134,24 @@ def test_the_hand_made_skill_redirects_and_standing_still_does_not():
                 total += r
                 if term or trunc:
                     break
+            returns[name, seed] = total
             wins[name] += info["is_success"]
             if info["is_success"]:
                 assert total > 1.0  # the success's 1 and the shaped approach and aim
     assert wins == {"hand-made": 2, "still": 0}
+    # the residual wrapper with no correction is the hand-made skill, step for step
+    res = ResidualAction(env, 0.3)
+    obs, _ = res.reset(seed=104)
+    assert obs.shape == (24,) and res.observation_space.contains(obs)
+    total = 0.0
+    while True:
+        obs, r, term, trunc, info = res.step(np.zeros(3))
+        total += r
+        if term or trunc:
+            break
+    assert info["is_success"] and total == returns["hand-made", 104]
+    with pytest.raises(ConfigError, match="residual scale"):
+        ResidualAction(env, 0.0)
 
 
 def _reachable(root, limit=50_000):

@@ -7,7 +7,9 @@ plant, vision profile and field, run through ``runner.episode.build``: so the si
 plant the AI does not know, and our world model is the runner's (nominal models, vision frames
 only). One ``step`` is one control period (``CONTROL_DT``, 10 ms): the commands go out, the
 simulator advances, the delivered frames update the world model, and the observation is made
-from the world model's state. A passes, scripted: it waits the layout's delay, then our pass
+from the world model's state. With ``action_repeat`` k > 1 one step holds the action for k
+control periods (the frames update the world model in each; its state is made at the end, and
+in between only while the scripted A needs it) and sums their rewards. A passes, scripted: it waits the layout's delay, then our pass
 skill (``stp.skills.pass_to_point``) lines it up and kicks at the scenario's pass speed to B's
 kicker, once the agent's robots have settled (as the play's A waits for B to be in place) or a
 second later at the latest, aiming where B's kicker is then. The agent commands its robots' local velocity (forward, left)
@@ -101,7 +103,7 @@ class PlayEnv(gymnasium.Env):
     (presets; default: the base scenario's), ``plant_seed`` (one fixed plant; default None: a
     plant per episode, fresh or, with ``plants`` > 0, one of a pool of that many), ``base`` (the
     scenario that gives profiles and speeds), ``shaping`` (add the shaped terms to the reward),
-    ``ranges`` (``LayoutRanges``), ``timeout`` [s].
+    ``ranges`` (``LayoutRanges``), ``timeout`` [s], ``action_repeat`` (control periods per step).
     """
 
     metadata = {"render_modes": []}
@@ -110,7 +112,8 @@ class PlayEnv(gymnasium.Env):
 
     def __init__(self, *, plant: str = "varied", vision: str | None = None, field: str | None = None,
                  plant_seed: int | None = None, plants: int = 0, base: str = "experiment-3", shaping: bool = True,
-                 ranges: LayoutRanges | None = None, timeout: float | None = None) -> None:
+                 ranges: LayoutRanges | None = None, timeout: float | None = None,
+                 action_repeat: int = 1) -> None:
         super().__init__()
         self.base = load_scenario(base)
         self.config = _check_config(EpisodeConfig(plant, vision or self.base.vision, field or self.base.field_name,
@@ -125,6 +128,11 @@ class PlayEnv(gymnasium.Env):
         self.timeout = float(timeout if timeout is not None else self.default_timeout)
         if not (math.isfinite(self.timeout) and self.timeout > 0):
             raise ConfigError(f"timeout must be a finite number of seconds > 0, got {timeout!r}")
+        if isinstance(action_repeat, bool) or not isinstance(action_repeat, (int, np.integer)) or action_repeat < 1:
+            raise ConfigError(f"action_repeat must be an integer >= 1 (control periods of {CONTROL_DT * 1000:.0f} ms "
+                              f"per step), got {action_repeat!r}")
+        self.action_repeat = int(action_repeat)
+        self.step_dt = self.action_repeat * CONTROL_DT  #: [s] simulated time per step
         self.profile = load_robot_profile(self.base.profile).limited(self.base.speed_limit)  #: our robots (nominal)
         self.kick_speeds = {"A": self.base.speeds.pass_, "B": self.base.speeds.redirect, "C": self.base.speeds.shot}
         n = len(self.roles)
@@ -201,6 +209,7 @@ class PlayEnv(gymnasium.Env):
         u = np.array(setup.poses.ball) - b
         self.pass_target = b + self.skill_context.contact_offset * u / max(float(np.hypot(*u)), 1e-9)  #: [m]
         self._passer = PassToPoint(self.skill_context)
+        self._idle = {i: command(self.skill_context, i) for i in self.ids.values()}  #: still, kicker off
         self._pass_from: float | None = None  #: [s] when A began its pass
         self._events = ()
         self._b_kick = None  #: (t [s], ball [m]) of B's first kick, from the referee's kicks
@@ -215,14 +224,21 @@ class PlayEnv(gymnasium.Env):
         info = {"episode_seed": self.episode_seed, "plant": cfg.plant, "plant_seed": ps, "layout": lay.to_dict()}
         return self.observe(), info
 
-    def _feed(self, obs) -> None:
+    def _feed(self, obs, state: bool = True) -> None:
+        """The delivered frames into the world models; our world model's state now if ``state``."""
         setup = self.setup
         for f in obs.frames:
             setup.blue_wm.update(f)
             if setup.yellow_wm is not None:
                 setup.yellow_wm.update(f)
         self._t = float(obs.time)
-        self.world = setup.blue_wm.state(self._t)
+        if state:
+            self.world = setup.blue_wm.state(self._t)
+
+    def _passer_watches(self) -> bool:
+        """Whether the scripted A's next command needs our world model's state (it waits for the
+        agent's robots to settle, or lines up its pass)."""
+        return self._passer.state is not PassState.KICKED and self._t + CONTROL_DT >= self.layout.pass_delay - 1e-9
 
     def _warm_up(self) -> None:
         """Step with everyone still until the world model tracks the ball and our robots."""
@@ -257,7 +273,7 @@ class PlayEnv(gymnasium.Env):
         ``MAX_WAIT`` more has), then the pass skill until the ball is away."""
         a = self.ids["A"]
         if self._passer.state is PassState.KICKED:
-            return command(self.skill_context, a)
+            return self._idle[a]
         if self._pass_from is None and self._t >= self.layout.pass_delay and (
                 self._settled() or self._t >= self.layout.pass_delay + MAX_WAIT):
             self._pass_from = self._t
@@ -265,7 +281,7 @@ class PlayEnv(gymnasium.Env):
             if kicker is not None:
                 self.pass_target = kicker
         if self._pass_from is None:
-            return command(self.skill_context, a)
+            return self._idle[a]
         return self._passer.tick(self.world, a, self.pass_target, kick_speed=self.kick_speeds["A"]).command
 
     def step(self, action):
@@ -277,25 +293,16 @@ class PlayEnv(gymnasium.Env):
             raise InputError(f"action must be {self.action_space.shape[0]} numbers in [-1, 1], got {action!r}") from exc
         if not np.all(np.isfinite(a)):
             raise InputError(f"action must be finite, got {a.tolist()}")
-        a = np.clip(a, -1.0, 1.0)
-        setup, t = self.setup, self._t
-        ours = {i: command(self.skill_context, i) for i in self.ids.values()}
-        ours[self.ids["A"]] = self._passer_command()
-        ours.update(self._agent_commands(a))
-        mine = [ours[i] for i in sorted(ours)]
-        setup.blue_wm.command_sent(mine, t)
-        ywm = setup.yellow_wm
-        theirs = setup.opponents.tick(ywm.state(t) if ywm is not None else None, t)
-        if ywm is not None:
-            ywm.command_sent(theirs.commands, t)
-        obs = setup.sim.step(mine + list(theirs.commands))
-        self._feed(obs)
-        ended = self._ref.observe(obs.truth, obs.events)
-        self._events = obs.events
-        if self._b_kick is None and any(k.robot_id == self.ids["B"] for k in self._ref.kicks):
-            k = next(k for k in self._ref.kicks if k.robot_id == self.ids["B"])
-            self._b_kick = (float(k.t), np.asarray(obs.truth.ball_pos, dtype=float).copy())
-        reward, success = self.judge(obs.truth)
+        agent = self._agent_commands(np.clip(a, -1.0, 1.0))
+        reward = 0.0
+        for k in range(self.action_repeat):
+            last = k == self.action_repeat - 1
+            r, success, ended = self._period(agent, last)
+            reward += r
+            if success is not None or ended:
+                if not last:
+                    self.world = self.setup.blue_wm.state(self._t)
+                break
         verdict = self._ref.verdict
         terminated = success is not None or (ended and verdict.outcome != "timeout")
         truncated = not terminated and ended
@@ -310,6 +317,28 @@ class PlayEnv(gymnasium.Env):
                             failure=None if success else "missed_redirect")
             info["is_success"] = bool(success)
         return self.observe(), float(reward), bool(terminated), bool(truncated), info
+
+    def _period(self, agent: dict, last: bool) -> tuple[float, bool | None, bool]:
+        """One control period with the agent's commands: (reward, the success test, the referee's end)."""
+        setup, t = self.setup, self._t
+        ours = dict(self._idle)
+        ours[self.ids["A"]] = self._passer_command()
+        ours.update(agent)
+        mine = [ours[i] for i in sorted(ours)]
+        setup.blue_wm.command_sent(mine, t)
+        ywm = setup.yellow_wm
+        theirs = setup.opponents.tick(ywm.state(t) if ywm is not None else None, t)
+        if ywm is not None:
+            ywm.command_sent(theirs.commands, t)
+        obs = setup.sim.step(mine + list(theirs.commands))
+        self._feed(obs, last or self._passer_watches())
+        ended = self._ref.observe(obs.truth, obs.events)
+        self._events = obs.events
+        if self._b_kick is None and any(k.robot_id == self.ids["B"] for k in self._ref.kicks):
+            k = next(k for k in self._ref.kicks if k.robot_id == self.ids["B"])
+            self._b_kick = (float(k.t), np.asarray(obs.truth.ball_pos, dtype=float).copy())
+        reward, success = self.judge(obs.truth)
+        return reward, success, ended
 
     def view(self) -> AgentView:
         """What a hand-made policy may know now (see ``AgentView``)."""

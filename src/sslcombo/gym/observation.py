@@ -39,6 +39,11 @@ def _local(theta: float, v) -> tuple[float, float]:
     return c * v[0] + s * v[1], -s * v[0] + c * v[1]
 
 
+def _rel(p, pos) -> tuple[float, float]:
+    """``p`` - ``pos`` as plain floats (this runs every step: no small numpy arrays)."""
+    return float(p[0]) - pos[0], float(p[1]) - pos[1]
+
+
 def robot_features(world: WorldState, robot: RobotState | None, target, other, max_speed: float,
                    max_angular: float) -> list[float]:
     """``ROBOT_FEATURES`` of ``robot`` (None: not tracked, all zero) with ``target`` and ``other``
@@ -48,9 +53,9 @@ def robot_features(world: WorldState, robot: RobotState | None, target, other, m
     f = world.field
     L = f.half_length
     th = float(robot.theta)
-    pos = np.asarray(robot.pos, dtype=float)
+    pos = (float(robot.pos[0]), float(robot.pos[1]))
     vf, vl = _local(th, robot.vel)
-    bx, by = _local(th, np.asarray(world.ball.pos, dtype=float) - pos)
+    bx, by = _local(th, _rel(world.ball.pos, pos))
     bvx, bvy = _local(th, world.ball.vel)
     out = [1.0, pos[0] / L, pos[1] / f.half_width, math.cos(th), math.sin(th), vf / max_speed, vl / max_speed,
            float(robot.omega) / max_angular, bx / L, by / L, bvx / SPEED_SCALE, bvy / SPEED_SCALE]
@@ -58,7 +63,7 @@ def robot_features(world: WorldState, robot: RobotState | None, target, other, m
         if p is None:
             out += [0.0, 0.0]
         else:
-            dx, dy = _local(th, np.asarray(p, dtype=float) - pos)
+            dx, dy = _local(th, _rel(p, pos))
             out += [dx / L, dy / L]
     return out
 
@@ -72,14 +77,15 @@ def global_features(world: WorldState, t: float, timeout: float) -> list[float]:
 
 def vector(parts: list[list[float]]) -> np.ndarray:
     """The observation: the parts joined, as float32, clipped to +-LIMIT (a NaN is a bug: it raises)."""
-    v = np.asarray([x for p in parts for x in p], dtype=np.float64)
-    if not np.all(np.isfinite(v)):
+    v = np.array([x for p in parts for x in p], dtype=np.float64)
+    if not np.isfinite(v).all():
         raise AssertionError(f"observation has non-finite entries: {v.tolist()}")
-    return np.clip(v, -LIMIT, LIMIT).astype(np.float32)
+    return np.minimum(np.maximum(v, -LIMIT), LIMIT).astype(np.float32)
 
 
 def contact_point(robot: RobotState | None, offset: float):
     """[m] the ball's centre touching the middle of ``robot``'s kicker (None: robot not tracked)."""
     if robot is None:
         return None
-    return np.asarray(robot.pos, dtype=float) + offset * np.array([math.cos(robot.theta), math.sin(robot.theta)])
+    th = float(robot.theta)
+    return np.array([float(robot.pos[0]) + offset * math.cos(th), float(robot.pos[1]) + offset * math.sin(th)])

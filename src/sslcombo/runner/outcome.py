@@ -175,7 +175,7 @@ class EpisodeReferee:
     events: list = field(default_factory=list)
     metrics: dict = field(default_factory=dict)
     _slow_since: float | None = None
-    _prev_ball_vel: np.ndarray | None = None
+    _prev_ball_vel: tuple[float, float] | None = None
     _pending: list = field(default_factory=list)  #: kicks waiting for their v_out
     _kicked_by: dict = field(default_factory=dict)  #: role -> time of its first kick
     _closest: dict = field(default_factory=dict)  #: role -> closest ball-to-kicker distance [m]
@@ -231,7 +231,7 @@ class EpisodeReferee:
         if self.outcome is not None:
             return True
         t = float(truth.time)
-        ball_vel = np.asarray(truth.ball_vel, dtype=float)
+        ball_vel = (float(truth.ball_vel[0]), float(truth.ball_vel[1]))  # plain floats: this runs every step
         for k in self._pending:
             self.kicks[k] = _with_out(self.kicks[k], ball_vel)
         self._pending.clear()
@@ -283,7 +283,7 @@ class EpisodeReferee:
             self._end("intercepted", "intercepted" if self._before_shot() else "saved", t)
             return
         if kind == "kick" and ev.team == self.team and _kick_speed(ev) > DAMPING_KICK:
-            v_in = self._prev_ball_vel if self._prev_ball_vel is not None else np.zeros(2)
+            v_in = self._prev_ball_vel if self._prev_ball_vel is not None else (0.0, 0.0)
             self.kicks.append(Kick(t, ev.team, int(ev.robot_id), (float(v_in[0]), float(v_in[1]))))
             self._pending.append(len(self.kicks) - 1)
             self._advance(self._role_of(int(ev.robot_id)), t)
@@ -332,13 +332,13 @@ class EpisodeReferee:
         return (self.stage is Stage.HELD and role == "A") or (self.stage is Stage.TO_REDIRECT and role == self.redirector)
 
     def _check_motion(self, t: float, truth) -> None:
-        pos = np.asarray(truth.ball_pos, dtype=float)
-        if not np.all(np.isfinite(pos)):
+        pos = (float(truth.ball_pos[0]), float(truth.ball_pos[1]))
+        if not (math.isfinite(pos[0]) and math.isfinite(pos[1])):
             self._end("out_of_field", self._failure_now(), t)
             return
         if self.stage is Stage.HELD:
             return
-        speed = float(np.hypot(*np.asarray(truth.ball_vel, dtype=float)))
+        speed = math.hypot(float(truth.ball_vel[0]), float(truth.ball_vel[1]))
         if speed < STOP_SPEED and not self._held(truth, pos):
             if self._slow_since is None:
                 self._slow_since = t
@@ -347,7 +347,7 @@ class EpisodeReferee:
         else:
             self._slow_since = None
 
-    def _held(self, truth, pos: np.ndarray) -> bool:
+    def _held(self, truth, pos: tuple[float, float]) -> bool:
         """A ball at rest at the shooter's kicker face before its shot is received (it shoots from
         rest next), not stopped; anywhere else a ball at rest ends the play."""
         if self.stage is not Stage.TO_SHOOTER or self.shooter not in self.roles:
@@ -356,12 +356,11 @@ class EpisodeReferee:
         if rt is None:
             return False
         rest = self._contact_point(rt)
-        return float(np.hypot(*(rest - pos))) < HELD_REACH
+        return math.hypot(rest[0] - pos[0], rest[1] - pos[1]) < HELD_REACH
 
-    def _contact_point(self, rt) -> np.ndarray:
+    def _contact_point(self, rt) -> tuple[float, float]:
         """[m] the ball's centre resting against the middle of robot ``rt``'s kicker face."""
-        reach = self.kicker_offset + self.ball_radius
-        return np.asarray(rt.pos, dtype=float) + reach * np.array([math.cos(rt.theta), math.sin(rt.theta)])
+        return _ahead(rt, self.kicker_offset + self.ball_radius)
 
     def _track_closest(self, truth) -> None:
         """Closest approach of the ball to B's and C's kickers while it travels to them (and to
@@ -372,8 +371,8 @@ class EpisodeReferee:
         rt = truth.robots.get((self.team, self.roles[watch]))
         if rt is None:
             return
-        kicker = np.asarray(rt.pos, dtype=float) + self.kicker_offset * np.array([math.cos(rt.theta), math.sin(rt.theta)])
-        d = float(np.hypot(*(np.asarray(truth.ball_pos, dtype=float) - kicker)))
+        kicker = _ahead(rt, self.kicker_offset)
+        d = math.hypot(float(truth.ball_pos[0]) - kicker[0], float(truth.ball_pos[1]) - kicker[1])
         if d < self._closest.get(watch, math.inf):
             self._closest[watch] = d
         w = self._passes[-1] if self._passes else None
@@ -421,6 +420,12 @@ class EpisodeReferee:
         return m
 
 
+def _ahead(rt, reach: float) -> tuple[float, float]:
+    """[m] the point ``reach`` ahead of robot ``rt``'s centre along its heading."""
+    th = float(rt.theta)
+    return float(rt.pos[0]) + reach * math.cos(th), float(rt.pos[1]) + reach * math.sin(th)
+
+
 def _kick_speed(ev) -> float:
     """[m/s] the commanded speed of a kick event (inf when the event does not say)."""
     detail = getattr(ev, "detail", None) or {}
@@ -428,7 +433,7 @@ def _kick_speed(ev) -> float:
     return float(v) if isinstance(v, (int, float)) else math.inf
 
 
-def _with_out(k: Kick, v: np.ndarray) -> Kick:
+def _with_out(k: Kick, v) -> Kick:
     return Kick(k.t, k.team, k.robot_id, k.v_in, (float(v[0]), float(v[1])))
 
 
