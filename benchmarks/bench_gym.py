@@ -6,8 +6,11 @@ whenever an episode ends (resets are counted, as a training loop pays them), in 
 rates are steps (and simulated seconds) per CPU second of this single-threaded process, the best
 of ``--repeat`` runs, which a shared machine disturbs far less than wall-clock time. Ours:
 ``sslcombo/Redirect-v0`` and ``sslcombo/OneTwoThree-v0`` (10 ms per step) on the ``rsim-like``
-plant and on a pool of 10 ``varied`` plants; a breakdown of our step says how much of it is the
-simulator and how much our world model (which makes the observations). The baseline:
+plant and on a pool of 10 ``varied`` plants, and with ``action_repeat=3`` (30 ms per step, the
+nearest to rSoccer's 25 ms); steps are compared per CPU second and, since the steps differ in
+length, simulated seconds per CPU second too. A breakdown of our 10 ms step says how much of it
+is the simulator, our world model (which makes the observations), the referee and the
+observation. The baseline:
 rSoccer's ``SSLGoToBallShoot-v0`` and ``SSLPassEndurance-v0`` (PyPI ``rsoccer-gym``, on
 ``rc-robosim``; 25 ms per step), instantiated from their classes with the arguments of their
 registrations. Without ``rsoccer_gym`` (it needs the old ``gym``: ``pip install --no-deps
@@ -86,39 +89,36 @@ def ours(steps: int, repeat: int) -> list[tuple[str, dict]]:
     from sslcombo.gym import OneTwoThreeEnv, RedirectEnv
 
     rows = []
+    varied = {"plant": "varied", "plants": 10}
     for cls in (RedirectEnv, OneTwoThreeEnv):
-        for label, opts in (("rsim-like", {"plant": "rsim-like"}), ("varied, 10 plants", {"plant": "varied", "plants": 10})):
+        for label, opts in (("rsim-like", {"plant": "rsim-like"}), ("varied, 10 plants", varied),
+                            ("varied, 10 plants, action_repeat 3", {**varied, "action_repeat": 3})):
             r = _best(lambda: cls(**opts), steps, repeat, _gymnasium_reset)
-            rows.append((f"{cls.__name__} ({label})", {**r, "dt": OURS_DT}))
+            rows.append((f"{cls.__name__} ({label})", {**r, "dt": OURS_DT * opts.get("action_repeat", 1)}))
     return rows
 
 
 def breakdown(steps: int) -> dict:
-    """Shares of one of our steps: the simulator, the world model, the rest (env, referee, obs)."""
+    """Shares of one of our steps: the simulator, the world model (frames in, state out), the
+    referee, the observation, resets, the rest (the env's step, the judge, the scripted A)."""
     from sslcombo.gym import RedirectEnv
 
     env = RedirectEnv(plant="rsim-like")
-    spent = {"simulator": 0.0, "world model": 0.0}
-
-    def timed(fn, key):
-        def wrapper(*a, **k):
-            t = time.process_time()
-            try:
-                return fn(*a, **k)
-            finally:
-                spent[key] += time.process_time() - t
-        return wrapper
+    keys = ("simulator", "world model: frames in", "world model: state", "referee", "observation")
+    spent = dict.fromkeys(keys, 0.0)
+    env.observe = timed_method(env.observe, spent, "observation")
 
     def reset(e, seed):
         e.reset(seed=seed)
         s = e.setup
-        s.sim.step = timed(s.sim.step, "simulator")
-        s.blue_wm.update = timed(s.blue_wm.update, "world model")
-        s.blue_wm.state = timed(s.blue_wm.state, "world model")
-        s.blue_wm.command_sent = timed(s.blue_wm.command_sent, "world model")
+        s.sim.step = timed_method(s.sim.step, spent, "simulator")
+        s.blue_wm.update = timed_method(s.blue_wm.update, spent, "world model: frames in")
+        s.blue_wm.command_sent = timed_method(s.blue_wm.command_sent, spent, "world model: frames in")
+        s.blue_wm.state = timed_method(s.blue_wm.state, spent, "world model: state")
+        e.referee = TimedReferee(e.referee, spent)
 
     _run(env, 300, 5, reset)
-    spent.update(simulator=0.0, **{"world model": 0.0})
+    spent.update(dict.fromkeys(keys, 0.0))
     rng = np.random.default_rng(7)
     reset(env, 7)
     t0 = time.process_time()
@@ -128,8 +128,29 @@ def breakdown(steps: int) -> dict:
             reset(env, 8 + n)
             spent["reset"] = spent.get("reset", 0.0) + time.process_time() - t_reset
     total = time.process_time() - t0
-    spent["rest (env, referee, observation)"] = total - sum(spent.values())
+    spent["rest (step, judge, scripted A)"] = total - sum(spent.values())
     return {k: v / total for k, v in spent.items()}
+
+
+class TimedReferee:
+    """An episode's referee whose ``observe`` adds its CPU time to ``spent["referee"]``."""
+
+    def __init__(self, referee, spent: dict) -> None:
+        self.inner, self.observe = referee, timed_method(referee.observe, spent, "referee")
+
+    def __getattr__(self, name):
+        return getattr(self.inner, name)
+
+
+def timed_method(fn, spent: dict, key: str):
+    """``fn`` adding its CPU time to ``spent[key]``."""
+    def wrapper(*a, **k):
+        t = time.process_time()
+        try:
+            return fn(*a, **k)
+        finally:
+            spent[key] += time.process_time() - t
+    return wrapper
 
 
 def rsoccer(steps: int, repeat: int) -> tuple[list[tuple[str, dict]], str]:
@@ -191,6 +212,10 @@ def direct_rsim(steps: int, repeat: int) -> list[tuple[str, dict]]:
     return [("rSim direct (as RSimSSL)", {**_best(Direct, steps, repeat, _gym_reset), "dt": RSOCCER_DT})]
 
 
+def _sim_ratio(r: dict, b: dict) -> float:
+    return r["rate"] * r["dt"] / (b["rate"] * b["dt"])
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--steps", type=int, default=3000)
@@ -216,15 +241,16 @@ def main() -> None:
     for name, _ in base:
         ratios.add_column(name, justify="right")
     for name, r in mine:
-        ratios.add_row(name, *[f"{r['rate'] / b['rate']:.2f}x ({r['rate'] * r['dt'] / (b['rate'] * b['dt']):.2f}x)"
-                               for _, b in base])
+        ratios.add_row(name, *[f"{r['rate'] / b['rate']:.2f}x ({_sim_ratio(r, b):.2f}x)" for _, b in base])
     con.print(ratios)
     worst = min(r["rate"] / b["rate"] for _, r in mine for _, b in base)
     best = max(r["rate"] / b["rate"] for _, r in mine for _, b in base)
     con.print(f"issue 19's target, 10x rSoccer's step rate: {'met' if worst >= 10 else 'NOT met'} "
-              f"(ours / rSoccer between {worst:.2f}x and {best:.2f}x)")
+              f"(ours / rSoccer between {worst:.2f}x and {best:.2f}x per step; "
+              f"{min(_sim_ratio(r, b) for _, r in mine for _, b in base):.2f}x to "
+              f"{max(_sim_ratio(r, b) for _, r in mine for _, b in base):.2f}x per simulated second)")
     shares = breakdown(args.steps)
-    con.print("where one of our steps goes (RedirectEnv, rsim-like): "
+    con.print("where one of our 10 ms steps goes (RedirectEnv, rsim-like): "
               + ", ".join(f"{k} {100 * v:.0f} %" for k, v in shares.items()))
 
 

@@ -88,6 +88,15 @@ def test_an_evaluation_counts_trial_for_trial_and_writes_its_record(tmp_path):
     assert [r["seed"] for r in e["episodes_detail"]] == [3, 4]
     doc = json.loads(write([e], tmp_path / "ev.json").read_text())
     assert doc["format"] == "sslcombo-gym-evaluation" and len(doc["code"]) == 16 and doc["entries"][0]["policy"] == "still"
+    # the figure and the trial-for-trial pairs read that file (and a training's monitor file)
+    from sslcombo.gym.figure import paired, plot, read_monitor
+
+    won = dict(e, policy="m.zip", episodes_detail=[dict(r, success=r["seed"] == 4) for r in e["episodes_detail"]])
+    assert paired(won, e) == {"episodes": 2, "only_a": 1, "only_b": 0, "both": 0}
+    mon = tmp_path / "m.0.monitor.csv"
+    mon.write_text('#{"t_start": 0}\nr,l,t,is_success\n1.4,200,1.0,True\n0.1,300,2.0,False\n')
+    assert read_monitor(mon) == ([200, 500], [1.0, 0.0])
+    assert plot([tmp_path / "ev.json"], tmp_path / "f.png", monitors=[mon]).stat().st_size > 1000
     with pytest.raises(ConfigError, match="unknown environment 'nope'"):
         evaluate("nope", "still", episodes=1, seed=0)
     with pytest.raises(ConfigError, match="unknown policy 'clever'"):

@@ -99,3 +99,27 @@ def train(env_name, algo, steps, plant, plants, n_envs, seed, keeper, residual, 
     click.echo(f"trained {algo} for {steps} steps in {rec['wall_s']:.0f} s ({rec['steps_per_s']:.0f} steps/s); "
                f"success over its last {rec['last_episodes']} training episodes: "
                f"{'-' if rate is None else f'{100 * rate:.0f} %'}; wrote {out}")
+
+
+@gym.command(name="figure")
+@click.argument("evaluations", nargs=-1, required=True, type=click.Path(exists=True, dir_okay=False))
+@click.option("--monitor", "monitors", multiple=True, type=click.Path(exists=True, dir_okay=False),
+              help="A training's monitor file (<model>.0.monitor.csv); repeat for several.")
+@click.option("--title", default="", help="The figure's title (say the command and the commit).")
+@click.option("--out", type=click.Path(dir_okay=False), required=True, help="The figure (.png).")
+def figure(evaluations, monitors, title, out) -> None:
+    """Plot evaluation files (and training curves); print the trial-for-trial pairs on each plant."""
+    from .figure import label, paired, plot, read_entries
+
+    try:
+        path = plot(evaluations, out, monitors=monitors, title=title)
+        entries = read_entries(evaluations)
+    except SslComboError as exc:
+        raise click.ClickException(str(exc)) from None
+    for plant in dict.fromkeys(e["options"].get("plant") for e in entries):
+        cell = [e for e in entries if e["options"].get("plant") == plant]
+        for other in cell[1:]:
+            p = paired(cell[0], other)
+            click.echo(f"{plant}: over {p['episodes']} shared seeds, only {label(cell[0])} won {p['only_a']}, "
+                       f"only {label(other)} won {p['only_b']}, both {p['both']}")
+    click.echo(f"wrote {path}")

@@ -204,8 +204,9 @@ class PlayEnv(gymnasium.Env):
         self.scenario = s
         self.setup = setup = build(s, self.episode_seed, ps)
         self.skill_context = setup.team.ctx.skill
-        self._ref = EpisodeReferee(timeout=s.timeout, kicker_offset=setup.ours.kicker_offset, team="blue")
-        self._ref.set_play("123", self.ids)
+        #: the runner's referee of the running episode (judges on the simulator's truth; the agent never sees it)
+        self.referee = EpisodeReferee(timeout=s.timeout, kicker_offset=setup.ours.kicker_offset, team="blue")
+        self.referee.set_play("123", self.ids)
         u = np.array(setup.poses.ball) - b
         self.pass_target = b + self.skill_context.contact_offset * u / max(float(np.hypot(*u)), 1e-9)  #: [m]
         self._passer = PassToPoint(self.skill_context)
@@ -303,10 +304,10 @@ class PlayEnv(gymnasium.Env):
                 if not last:
                     self.world = self.setup.blue_wm.state(self._t)
                 break
-        verdict = self._ref.verdict
+        verdict = self.referee.verdict
         terminated = success is not None or (ended and verdict.outcome != "timeout")
         truncated = not terminated and ended
-        info = {"t": self._t, "stage": self._ref.stage.value}
+        info = {"t": self._t, "stage": self.referee.stage.value}
         if terminated or truncated:
             self._done = True
             if success is None:
@@ -332,10 +333,10 @@ class PlayEnv(gymnasium.Env):
             ywm.command_sent(theirs.commands, t)
         obs = setup.sim.step(mine + list(theirs.commands))
         self._feed(obs, last or self._passer_watches())
-        ended = self._ref.observe(obs.truth, obs.events)
+        ended = self.referee.observe(obs.truth, obs.events)
         self._events = obs.events
-        if self._b_kick is None and any(k.robot_id == self.ids["B"] for k in self._ref.kicks):
-            k = next(k for k in self._ref.kicks if k.robot_id == self.ids["B"])
+        if self._b_kick is None and any(k.robot_id == self.ids["B"] for k in self.referee.kicks):
+            k = next(k for k in self.referee.kicks if k.robot_id == self.ids["B"])
             self._b_kick = (float(k.t), np.asarray(obs.truth.ball_pos, dtype=float).copy())
         reward, success = self.judge(obs.truth)
         return reward, success, ended
@@ -350,7 +351,7 @@ class PlayEnv(gymnasium.Env):
     # -- for the environments ---------------------------------------------------------------
     def kick_of(self, role: str):
         """The referee's record of ``role``'s first kick (``runner.outcome.Kick``), or None."""
-        return next((k for k in self._ref.kicks if k.robot_id == self.ids[role]), None)
+        return next((k for k in self.referee.kicks if k.robot_id == self.ids[role]), None)
 
     def aim_term(self, role: str, frm, to) -> float:
         """Once, as soon as ``role``'s first kick has its outgoing velocity: ``W_AIM`` x the cosine

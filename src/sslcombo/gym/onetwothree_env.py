@@ -66,7 +66,7 @@ class OneTwoThreeEnv(PlayEnv):
             self._c_kick_at = np.asarray(truth.ball_pos, dtype=float).copy()
         if self._c_kick_at is not None:
             r += self.aim_term("C", self._c_kick_at, self.scenario.field.their_goal)
-        v = self._ref.verdict
+        v = self.referee.verdict
         if v is not None and v.failure is None:
             r += 1.0
         return r, None
