@@ -12,8 +12,10 @@ the robots moving at constant velocity and no Python layer. Rates are simulated 
 CPU second of this (single-threaded) process, which is what one free core gives and is far less
 disturbed than wall-clock time on a shared machine; the wall-clock rate (with the controller) is
 printed too. "in mj_step" is the share of a third, instrumented replay spent inside MuJoCo (the
-scene's contacts make its steps dearer than the baseline's). Printed: a table with the rates and
-their ratio.
+scene's contacts make its steps dearer than the baseline's); "ceiling" is the ratio the scene
+would have with none of our per-step overhead (ratio / that share), "mj_step calls / step" how
+often a control step's physics is split (vision captures, packets, kicks, and single steps while
+a robot can reach the ball). Printed: a table with the rates and their ratio.
 
     .venv/bin/python benchmarks/bench_sim.py [--seconds 20] [--repeat 3]
     .venv/bin/python benchmarks/bench_sim.py --ball     # the ball calibration and restitution figures
@@ -104,6 +106,7 @@ class _TimedMujoco:
 
     def __init__(self) -> None:
         self.spent = 0.0
+        self.calls = 0
 
     def __getattr__(self, name):
         return getattr(mujoco, name)
@@ -112,6 +115,7 @@ class _TimedMujoco:
         t = time.process_time()
         mujoco.mj_step(m, d, nstep)
         self.spent += time.process_time() - t
+        self.calls += 1
 
 
 def run_scene(field: str, profile: str, blue: int, yellow: int, seconds: float, seed: int = 0,
@@ -188,6 +192,7 @@ def run_scene(field: str, profile: str, blue: int, yellow: int, seconds: float, 
     sim_s = steps * sim.config.control_dt
     return {"ours": sim_s / ours, "ours_with_ctrl": sim_s / with_ctrl, "raw": sim_s / raw,
             "wall_with_ctrl": sim_s / wall, "physics_share": timed.spent / max(share_total, 1e-9),
+            "calls_per_step": timed.calls / steps,
             "kicks": kicks, "touches": touches, "frames": frames}
 
 
@@ -382,7 +387,7 @@ def main() -> None:
                         f"per scene, best of "
                         f"{args.repeat}, one core")
     for col in ("scene", "field", "sim s / CPU s", "incl. test controller", "(same, wall clock)", "raw mj_step",
-                "ratio", "in mj_step", "kicks", "touches", "frames"):
+                "ratio", "in mj_step", "ceiling", "mj_step calls / step", "kicks", "touches", "frames"):
         table.add_column(col, justify="right")
     for name, field, profile, nb, ny in SCENES:
         runs = [run_scene(field, profile, nb, ny, args.seconds, seed=k, control_dt=args.control_dt)
@@ -391,8 +396,12 @@ def main() -> None:
         raw = max(r["raw"] for r in runs)
         table.add_row(name, field, f"{best['ours']:.0f}x", f"{best['ours_with_ctrl']:.0f}x",
                       f"{best['wall_with_ctrl']:.0f}x", f"{raw:.0f}x",
-                      f"{best['ours'] / raw:.2f}", f"{100 * best['physics_share']:.0f} %", str(best["kicks"]), str(best["touches"]), str(best["frames"]))
-    Console(width=130).print(table)
+                      f"{best['ours'] / raw:.2f}", f"{100 * best['physics_share']:.0f} %",
+                      f"{best['ours'] / raw / max(best['physics_share'], 1e-9):.2f}", f"{best['calls_per_step']:.2f}",
+                      str(best["kicks"]), str(best["touches"]), str(best["frames"]))
+    Console(width=150).print(table)
+    print("ceiling: the ratio with none of our per-step overhead (ratio / share in mj_step); below 1 where the "
+          "scene's contacts make its physics steps dearer than the baseline's")
 
 
 if __name__ == "__main__":
