@@ -8,6 +8,8 @@ share of a trial's time that is not the simulator.
 Then, as ``sslcombo reproduce`` runs them, the three shipped experiments one after the other on
 one pool of all workers (the pool and its warm workers reused: start-up paid once).
 
+The kernels are compiled (or found in the cache) before anything is timed.
+
 Usage: .venv/bin/python benchmarks/bench_trials.py [--trials N] [--scenario NAME]
 Target (issue 17): >= 1000 trials/min on all cores of the 2-core reference machine (issue 6: 500).
 """
@@ -23,6 +25,7 @@ import time
 from sslcombo.experiments.backends import default_workers
 from sslcombo.experiments.montecarlo import run_trials
 from sslcombo.experiments.trials import trial_seed
+from sslcombo.kernels import ensure_compiled
 from sslcombo.scenario import load_scenario
 
 
@@ -74,6 +77,7 @@ def main() -> None:
     ap.add_argument("--trials", type=int, default=60)
     ap.add_argument("--scenario", default="experiment-1")
     a = ap.parse_args()
+    ensure_compiled()  # a fresh checkout compiles every kernel once (~60 s CPU): not in the timed runs
     s = load_scenario(a.scenario)
     w = default_workers()
     load0 = os.getloadavg()[0]
