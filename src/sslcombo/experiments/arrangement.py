@@ -44,6 +44,7 @@ class Geometry:
     pass_bc: float  #: [m] distance B-C
     pass_ac: float  #: [m] distance A-C (the direct pass)
     shot: float  #: [m] distance from C to the centre of the goal it attacks
+    c_turn: float  #: [rad] C's one-touch turn: between the ball's way in (B->C) and C's shot (C->goal)
 
 
 def geometry(s: Scenario) -> Geometry:
@@ -52,20 +53,26 @@ def geometry(s: Scenario) -> Geometry:
     ba, bc = a - b, c - b
     cross = bc[0] * ba[1] - bc[1] * ba[0]
     ang = math.atan2(abs(cross), float(ba @ bc))
+    cg = s.field.their_goal - c
+    turn = math.atan2(abs(float(bc[0] * cg[1] - bc[1] * cg[0])), float(bc @ cg))
     return Geometry(ang, 1.0 if cross >= 0 else -1.0, float(np.linalg.norm(ba)), float(np.linalg.norm(bc)),
-                    float(np.linalg.norm(c - a)), float(np.linalg.norm(s.field.their_goal - c)))
+                    float(np.linalg.norm(c - a)), float(np.linalg.norm(cg)), turn)
 
 
-def check_lines_clear(s: Scenario) -> None:
+def check_lines_clear(s: Scenario, *, every_line: bool = False) -> None:
     """Raise ConfigError if a robot stands on the pass line A-B, B-C or on C's shot line.
 
     A robot closer to a line than its radius plus the ball's radius (plus LINE_CLEARANCE) would
-    block the ball by construction, which makes a trial meaningless rather than hard.
+    block the ball by construction, which makes a trial meaningless rather than hard. By default
+    C must be off A-B, A off B-C and the stationary opponents off all three; ``every_line`` also
+    keeps A and B off C's shot line and the goalkeepers off the passes A-B and B-C.
     """
     r = load_robot_profile(s.profile).radius + load_ball().radius + LINE_CLEARANCE
     a, b, c = (_xy(s.attackers[k]) for k in "ABC")
     goal = s.field.their_goal
     lines = {"A->B": (a, b, ("C",)), "B->C": (b, c, ("A",))}
+    if every_line:
+        lines["C->goal"] = (c, goal, ("A", "B"))
     for label, (p0, p1, others) in lines.items():
         for k in others:
             d = _segment_distance(_xy(s.attackers[k]), p0, p1)
@@ -73,12 +80,13 @@ def check_lines_clear(s: Scenario) -> None:
                 raise ConfigError(f"scenario {s.name!r}: robot {k} stands {d:.3f} m from the pass line {label} "
                                   f"(need >= {r:.3f} m); the pass could not reach its target")
     for i, o in enumerate(s.opponents):
-        if o.kind != "stationary":  # goalkeepers belong on the shot line; interceptors move
+        goalie = o.kind in ("stationary-goalie", "active-goalie")
+        if o.kind != "stationary" and not (every_line and goalie):  # goalkeepers belong on the shot line
             continue
-        for label, (p0, p1) in (("A->B", (a, b)), ("B->C", (b, c)), ("C->goal", (c, goal))):
+        for label, (p0, p1) in (("A->B", (a, b)), ("B->C", (b, c)), ("C->goal", (c, goal)))[:2 if goalie else 3]:
             d = _segment_distance(_xy(o.start), p0, p1)
             if d < r:
-                raise ConfigError(f"scenario {s.name!r}: stationary opponent {i} stands {d:.3f} m from the "
+                raise ConfigError(f"scenario {s.name!r}: opponent {i} ({o.kind}) stands {d:.3f} m from the "
                                   f"line {label} (need >= {r:.3f} m); it would block the ball by construction")
 
 

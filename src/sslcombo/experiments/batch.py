@@ -74,16 +74,22 @@ def run_dir(out: Path, scenario: Scenario) -> Path:
     return Path(out) / RUNS_DIR / safe
 
 
-def run_many(scenarios: list[Scenario], out: str | Path, opts: RunOptions, *, stop_after: int | None = None,
-             backend=None) -> tuple[list[TrialSet], int, str]:
-    """Run every scenario's trials on one backend; returns (trial sets, workers, backend name)."""
-    out = Path(out)
+def prepare_scenarios(scenarios: list[Scenario], opts: RunOptions) -> list[Scenario]:
+    """The scenarios as ``run_many`` runs them: the options' seed, test bed, AI and adaptation applied."""
     if opts.seed is not None:
         scenarios = [s.with_(seed=opts.seed) for s in scenarios]
     scenarios = [on_test_bed(s, opts.plant, opts.plants, opts.engine, opts.calibration, opts.ai, opts.vision)
                  for s in scenarios]
     if opts.adapt is not None:  # journaled apart: each trial depends on the ones before
         scenarios = [s.with_(name=f"{s.name}~adapt-{Path(opts.adapt).stem}") for s in scenarios]
+    return scenarios
+
+
+def run_many(scenarios: list[Scenario], out: str | Path, opts: RunOptions, *, stop_after: int | None = None,
+             backend=None) -> tuple[list[TrialSet], int, str]:
+    """Run every scenario's trials on one backend; returns (trial sets, workers, backend name)."""
+    out = Path(out)
+    scenarios = prepare_scenarios(scenarios, opts)
     names = [s.name for s in scenarios]
     if len(set(names)) != len(names):
         raise ConfigError(f"scenario names must be distinct in one run, got {names}")

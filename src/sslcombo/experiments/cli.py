@@ -403,3 +403,37 @@ def learning_cmd(trials, workers, backend, scheduler, seed, fresh, record, progr
                          episodes=trials, window=window)
     click.echo(f"wrote {Path(out) / 'study' / 'learning.json'}, learning.md and learning.png")
     _fail_on_errors(doc)
+
+
+@study.command(name="arrangements")
+@_common(10, "Trials per arrangement and control of B.")
+@click.option("--arrangements", type=click.IntRange(min=1), default=40, show_default=True,
+              help="Random arrangements drawn (Division A and B fields in turn).")
+@click.option("--arrangement-seed", type=click.IntRange(min=0), default=1313, show_default=True,
+              help="Seed of the generator that draws the arrangements.")
+@click.option("--out", type=click.Path(file_okay=False), default="results", show_default=True,
+              help="Output directory (files go to OUT/study/).")
+@_guard
+def arrangements_cmd(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine,
+                     calibration, ai, vision, adapt, arrangements, arrangement_seed, out):
+    """The 1-2-3 shoot on random arrangements (redirect angle 20-110 deg, legs 0.8-2.5 m, Division A and B
+    fields, a standing keeper), B perpendicular vs along the pass line; --calibration auto calibrates each
+    plant once per field first."""
+    from .arrangements_study import arrangements_study
+    from .backends import make_backend
+
+    opts = _options(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine,
+                    calibration, ai, vision, adapt)
+    be = make_backend(opts.backend, opts.workers, opts.scheduler)
+    try:
+        doc = arrangements_study(out, opts, arrangements=arrangements, arrangement_seed=arrangement_seed, backend=be,
+                                 echo=lambda m: click.echo(m, err=True))
+    finally:
+        be.close()
+    for mode, s in doc["summary"].items():
+        a = s["all"]
+        click.echo(f"B {mode}: {a['success']}/{a['trials']} = {100 * a['rate']:.0f} % "
+                   f"({100 * a['ci95'][0]:.0f}-{100 * a['ci95'][1]:.0f}) on {a['arrangements']} arrangements"
+                   if a["rate"] is not None else f"B {mode}: no result")
+    click.echo(f"wrote {Path(out) / 'study'}/arrangements.json, arrangements.md and arrangements.png")
+    _fail_on_errors(doc)

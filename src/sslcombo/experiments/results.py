@@ -1,7 +1,8 @@
 """Result files of a Monte Carlo run: the JSON document, its Markdown table, the console table.
 
 The JSON document (``format: sslcombo-results``) has top-level metadata (sslcombo version,
-command, date, workers, backend, ``versions`` of Python and the packages the physics and the
+command, date, workers, backend, ``code`` (the hash of the code that decides a trial,
+``journal.code_hash``), ``versions`` of Python and the packages the physics and the
 figures depend on) and a list ``experiments``; each entry has ``name``,
 ``paper: {success, trials, rate, ci95}`` (null when the scenario has no paper figures),
 ``measured: {success, trials, rate, ci95: [low, high]}``, ``failures`` (counts by class),
@@ -23,6 +24,7 @@ from pathlib import Path
 
 from .. import __version__, atomic
 from ..runner.outcome import FAILURE_CLASSES
+from .journal import code_hash
 from .montecarlo import TrialSet
 from .stats import rate, wilson
 
@@ -141,7 +143,7 @@ def document(entries: list[dict], *, workers: int, backend: str, command: str | 
         "format": FORMAT, "version": VERSION, "sslcombo": __version__,
         "command": command if command is not None else " ".join(["sslcombo", *sys.argv[1:]]),
         "date": datetime.now(timezone.utc).isoformat(timespec="seconds"),
-        "workers": workers, "backend": backend, "versions": versions(), **extra,
+        "workers": workers, "backend": backend, "versions": versions(), "code": code_hash(), **extra,
         "experiments": entries,
     }
 
