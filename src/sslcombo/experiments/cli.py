@@ -392,14 +392,15 @@ def adaptive_cmd(defence, switch, period, episodes, rule, seed, adapt_file, out)
 def learning_cmd(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine,
                  calibration, ai, vision, adapt, scenario_name, window, out):
     """Online adaptation from the nominal models: success per window of consecutive episodes on plants the
-    AI does not know (default: 1 plant of 'varied'), against the nominal models on the same plants and seeds."""
-    from .learning import learning_curve
+    AI does not know (default: 4 plants of 'varied'), a curve per plant and their mean, against the nominal
+    models on the same plants and seeds."""
+    from .learning import PLANTS, learning_curve
 
     if adapt is not None:
         raise click.BadParameter("the learning study keeps its own adaptation file in OUT/study/", param_hint="--adapt")
     opts = _options(trials, workers, backend, scheduler, seed, fresh, record, progress, None, None, engine,
                     calibration, ai, vision)
-    doc = learning_curve(out, opts, scenario=scenario_name, plant=plant or "varied", plants=plants or 1,
+    doc = learning_curve(out, opts, scenario=scenario_name, plant=plant or "varied", plants=plants or PLANTS,
                          episodes=trials, window=window)
     click.echo(f"wrote {Path(out) / 'study' / 'learning.json'}, learning.md and learning.png")
     _fail_on_errors(doc)
