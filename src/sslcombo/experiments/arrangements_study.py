@@ -90,7 +90,7 @@ def _pooled(points: list[dict]) -> dict:
 def summary(points: list[dict]) -> dict:
     """Per control: the success over all trials, per bin (``BINS``) and per field; the worst arrangements."""
     out = {}
-    for mode in sorted({p["b_control"] for p in points}):
+    for mode in dict.fromkeys(p["b_control"] for p in points):  # in the order of the study's controls
         pts = [p for p in points if p["b_control"] == mode and p["trials"]]
         rates = [p["success"] / p["trials"] for p in pts]
         out[mode] = {
@@ -158,7 +158,9 @@ def plot(points: list[dict], summ: dict, path: Path, title: str) -> Path:
             ax.scatter([p["geometry"][key] for p in pts], [100 * p["rate"] for p in pts], s=14, alpha=0.45,
                        color=colour, marker="o" if i == 0 else "s")
             bins = [b for b in summ[mode]["bins"][key] if b["rate"] is not None]
-            x = np.array([(b["bin"][0] + b["bin"][1]) / 2 for b in bins])
+            edges = BINS[key]
+            shift = (i - (len(summ) - 1) / 2) * 0.02 * (edges[-1] - edges[0])  # side by side
+            x = np.array([(b["bin"][0] + b["bin"][1]) / 2 + shift for b in bins])
             y = np.array([100 * b["rate"] for b in bins])
             err = [y - np.array([100 * b["ci95"][0] for b in bins]), np.array([100 * b["ci95"][1] for b in bins]) - y]
             ax.errorbar(x, y, yerr=err, color=colour, marker="D", capsize=4, lw=2, label=f"B {mode} (bins, 95 % CI)")
