@@ -28,11 +28,12 @@ def recording_file(sim_doc, tmp_path_factory) -> Path:
 
 @pytest.fixture(scope="session")
 def episode_doc() -> dict:
-    """A recording made by the real episode runner: the paper's experiment 1, shortened, seed 1."""
+    """A recording made by the real episode runner: the paper's experiment 1, shortened, seed 1,
+    with online adaptation from the nominal models (the episode is the same; its meta has ``adapt``)."""
     from sslcombo.scenario import load_scenario
     from sslcombo.runner.episode import run_episode
 
-    res = run_episode(load_scenario("experiment-1").with_(timeout=2.5), 1, record=True)
+    res = run_episode(load_scenario("experiment-1").with_(timeout=2.5), 1, record=True, adapt=True)
     assert res.recording is not None and len(res.recording["frames"]) > 50
     return res.recording
 

@@ -2,8 +2,9 @@
 
 Starts the viewer on a recording of a real simulator run, reads the canvas' pixels back at the
 canvas coordinates of the robots and the ball of a known frame (through the field transform
-the page exposes), steps the timeline, switches the dominant-region overlay on, and saves a
-screenshot to test-artifacts/viewer.png.
+the page exposes), steps the timeline, switches the dominant-region overlay on, reads the
+adaptation panel against the recording's meta, and saves screenshots to test-artifacts/
+(viewer.png, viewer-adapt.png).
 """
 
 from __future__ import annotations
@@ -160,8 +161,25 @@ def test_viewer_end_to_end_in_chromium(browser, episode_file, episode_doc, tmp_p
             # robots and ball still drawn on top of the overlay
             check_frame(page, frame, robot)
 
+            # the adaptation panel: what was learnt after this episode and its verdicts, as the meta says
+            learnt = episode_doc["meta"]["adapt"]
+            assert page.evaluate("!document.getElementById('adapt-box').classList.contains('hidden')")
+            rows = page.evaluate("""() => Object.fromEntries(Array.from(document.querySelectorAll('#adapt-info tr'))
+                                       .map(tr => [tr.dataset.key, tr.querySelector('td').textContent]))""")
+            assert rows["normal_damping"] == f"{learnt['normal_damping'][0]:.3f} ± {learnt['normal_damping'][1]:.3f}"
+            assert rows["tangential_keep"].startswith(f"{learnt['tangential_keep'][0]:.3f} ± ")
+            for r, (g, _) in learnt["kick_gain"].items():
+                assert rows[f"kick_gain:{r}"].startswith(f"{g:.3f} ± "), (r, rows)
+            assert rows["counts"].startswith(f"{learnt['accepted']} / {learnt['rejected']}")
+            assert "spin_kept" in rows and ("ball" in rows or any(k.startswith("ball:") for k in rows))
+            verdicts = page.evaluate("Array.from(document.querySelectorAll('#adapt-kicks li')).map(li => li.textContent)")
+            assert len(learnt["kicks"]) >= 2 and len(verdicts) >= len(learnt["kicks"])
+            for k, text in zip(learnt["kicks"], verdicts):
+                assert f"robot {k['robot_id']}: {'accepted' if k['accepted'] else 'rejected'}" in text, (k, text)
+
             ARTIFACTS.mkdir(exist_ok=True)
             page.screenshot(path=str(ARTIFACTS / "viewer.png"))
+            page.locator("#adapt-box").screenshot(path=str(ARTIFACTS / "viewer-adapt.png"))
             assert not problems, problems
         finally:
             page.close()

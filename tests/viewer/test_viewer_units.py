@@ -10,6 +10,7 @@ import pytest
 
 from sslcombo.errors import InputError
 from sslcombo.geometry.field import load_field
+from sslcombo.viewer.adapt_view import MAX_KICKS, adapt_message
 from sslcombo.viewer.messages import MessageError, parse_message
 from sslcombo.viewer.overlays import CELL_NONE, CELL_OURS, CELL_THEIRS, ball_path, boundary_lines, clean_shapes, \
     encode_dominant
@@ -45,11 +46,28 @@ def test_invalid_messages_say_what_is_wrong(raw, words):
 def test_static_table_holds_only_the_package_files():
     table = load_static()
     assert set(table) == {"/", "/static/index.html", "/static/app.js", "/static/style.css", "/static/labels.js",
-                          "/static/plots.js", "/static/legend.js", "/static/layers.js"}
+                          "/static/plots.js", "/static/legend.js", "/static/layers.js", "/static/adapt.js"}
     assert table["/"].content_type.startswith("text/html")
     assert lookup(table, "/static/app.js?x=1").content_type.startswith("text/javascript")
     for bad in ("/static/../cli.py", "/static/%2e%2e/cli.py", "/etc/passwd", "static/app.js", "/STATIC/app.js"):
         assert lookup(table, bad) is None
+
+
+# -- adaptation panel ---------------------------------------------------------------------------
+def test_adapt_message_keeps_what_the_page_may_show():
+    assert adapt_message(None) is None and adapt_message("x") is None
+    kicks = [{"robot_id": 1, "t": 0.5 + i, "accepted": i % 2 == 0, "nis": float("nan") if i == 1 else 0.3,
+              "reason": "nis" * 40} for i in range(MAX_KICKS + 3)]
+    m = adapt_message({"normal_damping": [0.2, 0.05], "tangential_keep": [float("inf"), 0.1],
+                       "kick_gain": {"0": [1.02, 0.04], "1": "bad"}, "spin_kept": [0.9, 0.1],
+                       "ball": {"acc_roll": 0.6, "k_switch": float("nan")}, "accepted": 7, "rejected": True,
+                       "kicks": kicks, "skipped": {"ball at rest": 2, "odd": "x"}})
+    assert m["normal_damping"] == [0.2, 0.05] and m["tangential_keep"] is None
+    assert m["kick_gain"] == {"0": [1.02, 0.04]} and m["ball"] == {"acc_roll": 0.6}
+    assert m["accepted"] == 7 and m["rejected"] is None and m["skipped"] == {"ball at rest": 2}
+    assert len(m["kicks"]) == MAX_KICKS and m["kicks_left_out"] == 3 and m["kicks"][1]["nis"] is None
+    assert len(m["kicks"][0]["reason"]) == 60 and m["kicks"][0]["accepted"] and not m["kicks"][1]["accepted"]
+    json.dumps(m, allow_nan=False)  # what goes on the wire is plain JSON
 
 
 # -- timeline and player ------------------------------------------------------------------------

@@ -30,6 +30,7 @@ from websockets.http11 import Request, Response
 
 from ..errors import ConfigError, SslComboError
 from ..world.ball_model import load_ball
+from .adapt_view import adapt_message
 from .messages import DOMINANT_MODELS, OVERLAYS, MAX_MESSAGE_BYTES, MessageError, parse_message
 from .overlays import ball_path, clean_shapes
 from .robots import team_profiles
@@ -161,7 +162,7 @@ class ViewerServer:
         return {"type": "source", "kind": getattr(self.source, "kind", "results") if self.results is None else "trial",
                 "name": tl.name, "meta": safe_meta, "field": tl.field,
                 "robot": {"radius": profile.radius, "kicker_offset": profile.kicker_offset},
-                "ball": {"radius": self.ball.radius}, "roles": roles_of(meta)}
+                "ball": {"radius": self.ball.radius}, "roles": roles_of(meta), "adapt": adapt_message(meta.get("adapt"))}
 
 
 def _response(status: int, content_type: str, body: bytes) -> Response:

@@ -496,6 +496,7 @@
             (meta.adaptive ? ` — adaptive selector: ${meta.adaptive.play} in class ${meta.adaptive.class}` +
               ` (believed ${Object.entries(meta.adaptive.values).map(([k, v]) => `${k} ${Math.round(100 * v)} %`).join(", ")})` : "");
         }
+        P.renderAdapt($("adapt-box"), $("adapt-info"), $("adapt-kicks"), m.adapt || null);
         state.needsDraw = true;
         break;
       case "timeline": showTimeline(m); break;
