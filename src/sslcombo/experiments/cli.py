@@ -380,14 +380,17 @@ def adaptive_cmd(defence, switch, period, episodes, rule, seed, adapt_file, out)
                f"episodes that the study also ran gave the study's outcome; curves in {Path(out) / 'study' / 'adaptive.png'}")
 
 
+_STUDY_OUT = click.option("--out", type=click.Path(file_okay=False), default="results", show_default=True,
+                          help="Output directory (files go to OUT/study/).")
+
+
 @study.command(name="learning")
 @_common(200, "Consecutive episodes on each plant.")
 @click.option("--scenario", "scenario_name", default="experiment-3", show_default=True,
               help="The scenario played (a shipped name or a file).")
 @click.option("--window", type=click.IntRange(min=1), default=25, show_default=True,
               help="Episodes per point of the curve.")
-@click.option("--out", type=click.Path(file_okay=False), default="results", show_default=True,
-              help="Output directory (files go to OUT/study/).")
+@_STUDY_OUT
 @_guard
 def learning_cmd(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine,
                  calibration, ai, vision, adapt, scenario_name, window, out):
@@ -412,8 +415,7 @@ def learning_cmd(trials, workers, backend, scheduler, seed, fresh, record, progr
               help="Random arrangements drawn (Division A and B fields in turn).")
 @click.option("--arrangement-seed", type=click.IntRange(min=0), default=1313, show_default=True,
               help="Seed of the generator that draws the arrangements.")
-@click.option("--out", type=click.Path(file_okay=False), default="results", show_default=True,
-              help="Output directory (files go to OUT/study/).")
+@_STUDY_OUT
 @_guard
 def arrangements_cmd(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine,
                      calibration, ai, vision, adapt, arrangements, arrangement_seed, out):
