@@ -86,8 +86,8 @@ def test_a_tiny_arrangements_study_end_to_end(tmp_path):
     from sslcombo.experiments.batch import RunOptions
 
     lines = []
-    doc = arrangements_study(tmp_path, RunOptions(trials=1, workers=2, record=0, progress=False), arrangements=1,
-                             arrangement_seed=5, echo=lines.append)
+    opts = RunOptions(trials=1, workers=2, record=0, progress=False, plant="varied", plants=1)
+    doc = arrangements_study(tmp_path, opts, arrangements=1, arrangement_seed=5, echo=lines.append)
     assert lines == []  # nothing to calibrate without --calibration auto
     assert [(e["arrangement"], e["b_control"]) for e in doc["experiments"]] == \
         [("arr-000-div-a", "perpendicular"), ("arr-000-div-a", "along-pass-line")]
@@ -100,11 +100,14 @@ def test_a_tiny_arrangements_study_end_to_end(tmp_path):
     assert summ["all"]["trials"] == 1 and summ["all"]["ci95"][0] <= summ["all"]["rate"] <= summ["all"]["ci95"][1]
     assert sum(b["trials"] for b in summ["bins"]["redirect_angle_deg"]) == 1
     assert summ["fields"]["div-b"]["trials"] == 0 and summ["worst"][0]["arrangement"] == "arr-000-div-a"
+    (plant,) = summ["plants"]  # the one drawn plant, named by what the simulator drew
+    assert plant["trials"] == 1 and plant["plant"].startswith("plant 0 (spin ") and doc["plant"] == "varied"
     d = tmp_path / "study"
     assert json.loads((d / "arrangements.json").read_text())["summary"] == json.loads(json.dumps(doc["summary"]))
     md = (d / "arrangements.md").read_text()
     assert "| all |" in md and "Worst arrangements with B perpendicular" in md and doc["code"] in md
+    assert "| plant 0 (spin " in md
     assert (d / "arrangements.png").stat().st_size > 10_000
-    again = arrangements_study(tmp_path, RunOptions(trials=1, workers=2, record=0, progress=False), arrangements=1,
-                               arrangement_seed=5, echo=lines.append)  # resumed from the journals: no new trial
+    again = arrangements_study(tmp_path, opts, arrangements=1, arrangement_seed=5,
+                               echo=lines.append)  # resumed from the journals: no new trial
     assert again["summary"] == doc["summary"]

@@ -87,6 +87,25 @@ def _pooled(points: list[dict]) -> dict:
     return {"success": k, "trials": n, "rate": r["rate"], "ci95": r["ci95"]}
 
 
+def per_plant(sets, plants: int) -> dict:
+    """Per control: the success on each drawn plant (trial i on plant i % plants), named by what the
+    simulator drew for it (``learning.plant_label``, from the records after the run)."""
+    from .learning import plant_label
+
+    out: dict = {}
+    for ts in sets:
+        d = out.setdefault(ts.scenario.b_control, {})
+        for r in ts.records:
+            if r.get("cls") == "error" or r.get("plant_index") is None:
+                continue
+            k = r["plant_index"]
+            cell = d.setdefault(k, {"plant": plant_label(ts.records, plants, k), "success": 0, "trials": 0})
+            cell["success"] += r["cls"] == "success"
+            cell["trials"] += 1
+    return {mode: [{**c, **{k: v for k, v in rate(c["success"], c["trials"]).items() if k != "count"}}
+                   for _, c in sorted(d.items())] for mode, d in out.items()}
+
+
 def summary(points: list[dict]) -> dict:
     """Per control: the success over all trials, per bin (``BINS``) and per field; the worst arrangements."""
     out = {}
@@ -124,6 +143,10 @@ def markdown(doc: dict) -> str:
              "| all | " + " | ".join(_cell(summ[m]["all"]) for m in modes) + " |"]
     for f in FIELDS:
         lines.append(f"| field {f} | " + " | ".join(_cell(summ[m]["fields"][f]) for m in modes) + " |")
+    plants = {m: summ[m].get("plants") or [] for m in modes}
+    for i, c in enumerate(plants[modes[0]]):
+        lines.append(f"| {c['plant']} | " + " | ".join(_cell(plants[m][i]) if i < len(plants[m]) else "–"
+                                                       for m in modes) + " |")
     for key, (label, unit) in labels.items():
         for i, b in enumerate(summ[modes[0]]["bins"][key]):
             lo, hi = b["bin"]
@@ -195,6 +218,8 @@ def arrangements_study(out: str | Path, opts: RunOptions, *, arrangements: int =
                        "trials": m["trials"], "rate": m["rate"], "failures": m["failures"]})
     summ = summary(points)
     first = sets[0].scenario
+    for mode, cells in per_plant(sets, first.plants).items():
+        summ[mode]["plants"] = cells
     doc = document(entries, workers=workers, backend=bname, study="arrangements", arrangements=arrangements,
                    arrangement_seed=arrangement_seed, trials_per_arrangement=trials, plant=first.plant,
                    plants=first.plants, engine=first.engine, calibration=first.calibration, scenario_seed=first.seed,
