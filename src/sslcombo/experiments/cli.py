@@ -383,26 +383,63 @@ def adaptive_cmd(defence, switch, period, episodes, rule, seed, adapt_file, out)
                f"episodes that the study also ran gave the study's outcome; curves in {Path(out) / 'study' / 'adaptive.png'}")
 
 
+_STUDY_OUT = click.option("--out", type=click.Path(file_okay=False), default="results", show_default=True,
+                          help="Output directory (files go to OUT/study/).")
+
+
 @study.command(name="learning")
 @_common(200, "Consecutive episodes on each plant.")
 @click.option("--scenario", "scenario_name", default="experiment-3", show_default=True,
               help="The scenario played (a shipped name or a file).")
 @click.option("--window", type=click.IntRange(min=1), default=25, show_default=True,
               help="Episodes per point of the curve.")
-@click.option("--out", type=click.Path(file_okay=False), default="results", show_default=True,
-              help="Output directory (files go to OUT/study/).")
+@_STUDY_OUT
 @_guard
 def learning_cmd(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine,
                  calibration, ai, vision, adapt, scenario_name, window, out):
     """Online adaptation from the nominal models: success per window of consecutive episodes on plants the
-    AI does not know (default: 1 plant of 'varied'), against the nominal models on the same plants and seeds."""
-    from .learning import learning_curve
+    AI does not know (default: 4 plants of 'varied'), a curve per plant and their mean, against the nominal
+    models on the same plants and seeds."""
+    from .learning import PLANTS, learning_curve
 
     if adapt is not None:
         raise click.BadParameter("the learning study keeps its own adaptation file in OUT/study/", param_hint="--adapt")
     opts = _options(trials, workers, backend, scheduler, seed, fresh, record, progress, None, None, engine,
                     calibration, ai, vision)
-    doc = learning_curve(out, opts, scenario=scenario_name, plant=plant or "varied", plants=plants or 1,
+    doc = learning_curve(out, opts, scenario=scenario_name, plant=plant or "varied", plants=plants or PLANTS,
                          episodes=trials, window=window)
     click.echo(f"wrote {Path(out) / 'study' / 'learning.json'}, learning.md and learning.png")
+    _fail_on_errors(doc)
+
+
+@study.command(name="arrangements")
+@_common(10, "Trials per arrangement and control of B.")
+@click.option("--arrangements", type=click.IntRange(min=1), default=40, show_default=True,
+              help="Random arrangements drawn (Division A and B fields in turn).")
+@click.option("--arrangement-seed", type=click.IntRange(min=0), default=1313, show_default=True,
+              help="Seed of the generator that draws the arrangements.")
+@_STUDY_OUT
+@_guard
+def arrangements_cmd(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine,
+                     calibration, ai, vision, adapt, arrangements, arrangement_seed, out):
+    """The 1-2-3 shoot on random arrangements (redirect angle 20-110 deg, legs 0.8-2.5 m, Division A and B
+    fields, a standing keeper), B perpendicular vs along the pass line; --calibration auto calibrates each
+    plant once per field first."""
+    from .arrangements_study import arrangements_study
+    from .backends import make_backend
+
+    opts = _options(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine,
+                    calibration, ai, vision, adapt)
+    be = make_backend(opts.backend, opts.workers, opts.scheduler)
+    try:
+        doc = arrangements_study(out, opts, arrangements=arrangements, arrangement_seed=arrangement_seed, backend=be,
+                                 echo=lambda m: click.echo(m, err=True))
+    finally:
+        be.close()
+    for mode, s in doc["summary"].items():
+        a = s["all"]
+        click.echo(f"B {mode}: {a['success']}/{a['trials']} = {100 * a['rate']:.0f} % "
+                   f"({100 * a['ci95'][0]:.0f}-{100 * a['ci95'][1]:.0f}) on {a['arrangements']} arrangements"
+                   if a["rate"] is not None else f"B {mode}: no result")
+    click.echo(f"wrote {Path(out) / 'study'}/arrangements.json, arrangements.md and arrangements.png")
     _fail_on_errors(doc)
