@@ -31,6 +31,9 @@ from .tracking_config import TrackingConfig
 _ACQUIRE_VAR_VEL = 4.0  # [m^2/s^2] velocity variance of a freshly acquired ball (2 m/s 1-sigma)
 
 
+TRACK_MAX = 45  #: detections since a kick handed out in ``BallState.since_kick`` (0.75 s at 60 Hz)
+
+
 class BallTracker:
     """Filtered ball from position detections in our frame."""
 
@@ -47,6 +50,7 @@ class BallTracker:
         self.last_accepted: tuple[float, float, float, float, float] | None = None  # t, x, y, vx, vy
         self.pending: list[tuple[float, float, float]] = []  # outlier candidates (t, x, y)
         self.fit: list[tuple[float, float, float]] | None = None  # detections since the last kick
+        self.track: list[tuple[float, float, float]] = []  #: accepted detections since the last kick (at most TRACK_MAX)
 
     # -- helpers --------------------------------------------------------------------------------
     @property
@@ -81,6 +85,7 @@ class BallTracker:
         self.max_speed_seen = 0.0
         self.pending.clear()
         self.fit = None
+        self.track = []
         self.last_accepted = (t, x, y, 0.0, 0.0)
 
     # -- public ---------------------------------------------------------------------------------
@@ -119,6 +124,8 @@ class BallTracker:
                 self.max_speed_seen = max(self.max_speed_seen, math.hypot(f.vx, f.vy))
             elif self.fit is not None:
                 self._fit_kick(t, best[0], best[1])
+            if self.kicked_at is not None and len(self.track) < TRACK_MAX:
+                self.track.append((t, best[0], best[1]))
             self.last_accepted = (t, f.x, f.y, f.vx, f.vy)
             return
         self._consider_reset(t, candidates, note)
@@ -164,12 +171,14 @@ class BallTracker:
             self.switch = self.model.k_switch * self.kick_speed
             self.max_speed_seen = 0.0
             self.fit = [(t1, x1, y1), (t2, x2, y2)]
+            self.track = list(self.fit)
             self._fit_kick(None, 0.0, 0.0)
             note(f"ball: kick or collision at t={t_k:.4f} s, filter reset ({speed:.2f} m/s)")
         else:
             self.kick_speed = None
             self.switch = None
             self.fit = None
+            self.track = []
             self.max_speed_seen = speed
             note(f"ball: jumped {miss:.2f} m (moved or misdetected), filter reset")
         self.last_accepted = (t2, x2, y2, vx, vy)
@@ -307,4 +316,5 @@ class BallTracker:
         return BallState(
             pos=np.array([x, y]), vel=np.array([vx, vy]), visible=status in ("tracking", "reset"),
             t_seen=self.t_seen, switch_speed=self.switch_speed, kicked_at=self.kicked_at, status=status,
+            since_kick=tuple(self.track),
         )

@@ -28,6 +28,10 @@ class BallState:
     #: (``world.own_kicks``); None: what vision has shown, predicted to now
     predicted_kick_by: int | None = None
     seen: "BallState | None" = None  #: with a predicted kick: the ball without it (what vision has shown)
+    #: the accepted detections since ``kicked_at`` ((t [s], x [m], y [m]), oldest first, the first
+    #: 0.75 s): a skill that knows more of the kick than the filter's straight two-phase ball (the
+    #: spin it kept) fits its own path to them
+    since_kick: tuple = ()
 
     @property
     def kick_predicted(self) -> bool:

@@ -8,10 +8,12 @@ ball's direction of motion from its position at the state's time.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
+from scipy.optimize import least_squares
 
+from ...calibration.fit_redirect import spin_positions
 from ...world.ball_model import TwoPhaseBall
 from ...world.prediction import switch_speed_of
 from ...world.state import BallState
@@ -77,11 +79,53 @@ def ball_path(ball: BallState, model: TwoPhaseBall, now: float, min_speed: float
     if not math.isfinite(speed) or speed < min_speed:
         return None
     if spin is not None:
+        seen = _spun_fit(ball, model, now, spin[0], spin[1])
+        if seen is not None:  # the fitted spun path, not the filter's straight one
+            ball = replace(ball, pos=seen[0], vel=seen[1])
+            speed = math.hypot(float(ball.vel[0]), float(ball.vel[1]))
+            if not math.isfinite(speed) or speed < min_speed:
+                return None
         settled = _settled(ball, model, now, spin[0], spin[1])
         if settled is not None:
             return settled
     return BallPath(np.asarray(ball.pos, dtype=float).copy(), np.asarray(ball.vel, dtype=float) / speed, speed,
                     switch_speed_of(ball), float(now), model)
+
+
+SPUN_FIT_MIN = 4  #: detections after a kick before the spun path is fitted to them
+SPUN_FIT_SCALE = 0.004  #: [m] soft-L1 scale of that fit (a few times vision's noise)
+
+
+def _spun_fit(ball: BallState, model: TwoPhaseBall, now: float, spin0, t_kick: float):
+    """(position [m], velocity [m/s]) at ``now`` of the spun path (``fit_redirect.spin_positions``:
+    kept spin ``spin0`` [m/s] from ``t_kick`` [s]) fitted to the detections since the kick
+    (``BallState.since_kick``; kick point and velocity free, 4 numbers), or None with fewer than
+    ``SPUN_FIT_MIN`` of them.
+
+    The world model's filter follows a straight two-phase ball; a ball that slides against a kept
+    spin bends, and the filter's velocity lags the bend by 2-12 degrees while it slides (measured
+    on spin-keeping plants, docs/calibration.md), which moved a receiver's predicted meeting point
+    10-20 cm off the ball's path. The path fitted with the spin does not lag."""
+    det = [d for d in ball.since_kick if d[0] > t_kick]
+    if len(det) < SPUN_FIT_MIN:
+        return None
+    arr = np.asarray(det, dtype=float)
+    tau, xy = arr[:, 0] - t_kick, arr[:, 1:]
+    spin0 = np.asarray(spin0, dtype=float)
+    v0 = (xy[-1] - xy[0]) / max(tau[-1] - tau[0], 1e-3)
+    p0 = xy[0] - v0 * tau[0]
+
+    def residuals(p):
+        return (spin_positions(model, p[0:2], p[2:4], spin0, tau) - xy).ravel()
+
+    r = least_squares(residuals, np.concatenate([p0, v0]), loss="soft_l1", f_scale=SPUN_FIT_SCALE,
+                      x_scale=[0.005, 0.005, 0.05, 0.05], max_nfev=60)
+    if not np.all(np.isfinite(r.x)):
+        return None
+    tn = max(float(now) - float(t_kick), 0.0)
+    eps = 1e-3
+    p_now, p_eps = spin_positions(model, r.x[0:2], r.x[2:4], spin0, np.array([tn, tn + eps]))
+    return p_now, (p_eps - p_now) / eps
 
 
 def _settled(ball: BallState, model: TwoPhaseBall, now: float, spin0, t_kick: float) -> BallPath | None:

@@ -159,8 +159,17 @@ class Redirect:
             rolled = before[-1] if before else None
             self._spin = (sigma * rolled, float(tk)) if rolled is not None and math.hypot(*rolled) > SPIN_MIN_SPEED \
                 else None
-        self._history.append((float(world.time), np.asarray(ball.vel, dtype=float).copy()))
+        if not self._history or world.time > self._history[-1][0]:
+            # what vision has shown: a kick of ours the world model only predicts is not the roll before it
+            seen = ball.seen if ball.kick_predicted else ball
+            self._history.append((float(world.time), np.asarray(seen.vel, dtype=float).copy()))
         return self._spin
+
+    def watch(self, world: WorldState) -> None:
+        """Follow the ball without acting (a receiver holding its pose while the ball goes to someone
+        else): the skill must have seen how the ball rolled *before* the kick that sends it here to
+        know the spin that kick kept (``_kept_spin``)."""
+        self._kept_spin(world)
 
     def _kick_for(self, v_ball, v_contact, point, target) -> RedirectAim:
         ctx, p = self.ctx, self.params

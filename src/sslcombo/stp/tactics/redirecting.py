@@ -160,6 +160,7 @@ class PositionForShot(Tactic):
                                                             speed_tolerance=SETTLED_SPEED))
 
     def tick(self, world: WorldState, robot: RobotState) -> TacticOutput:
+        self.course.skill.watch(world)  # the ball's roll before B's kick gives the spin that kick keeps
         heading = self.course.pre_heading(world)
         out = self.move.tick(world, robot.robot_id, self.course.spot, heading)
         return TacticOutput(out.command, TacticStatus.SUCCEEDED if out.done else TacticStatus.RUNNING,
