@@ -38,12 +38,10 @@ def test_a_spun_ball_bends_towards_its_spin_and_ends_parallel_to_the_settled_vel
     assert math.atan2(late[1], late[0]) == pytest.approx(math.atan2(settled[1], settled[0]), abs=1e-3)
 
 
-@pytest.mark.parametrize("incoming_deg", [90.0, 60.0])
-def test_the_predicted_path_matches_mujoco_with_the_spin_kept(incoming_deg):
+def _spun_kick(incoming_deg: float, steps: int = 80):
     """A rolling ball coming at the face ``incoming_deg`` off its normal (90: along the face),
-    redirected along the normal in MuJoCo with kick_keeps_spin: the model's path at
-    0.3-1.0 m from the kick point is within 3.5 cm of the simulated one (ideal robot, no noise),
-    where the plain two-phase ball (no spin) is off by more than 8 cm at 1 m."""
+    redirected along the normal in MuJoCo with kick_keeps_spin (ideal robot, no noise): the
+    ball model, the kick event and the true track after it ((n,) times [s], (n, 2) positions)."""
     prof = dataclasses.replace(load_robot_profile("cmrd2006"), kick_speed_sigma=0.0, kick_angle_sigma=0.0,
                                kick_delay=0.0, drive_time_constant=0.0, drive_noise=0.0)
     ball = load_ball()
@@ -61,12 +59,20 @@ def test_the_predicted_path_matches_mujoco_with_the_spin_kept(incoming_deg):
         if kick:
             break
     assert kick is not None
-    origin, v_in, v0 = (np.array(kick.detail[k]) for k in ("pos", "v_in", "v_out"))
-    track = []
-    for _ in range(80):
+    times, track = [], []
+    for _ in range(steps):
         obs = sim.step([RobotCommand("blue", 0)])
+        times.append(obs.time)
         track.append(obs.truth.ball_pos.copy())
-    track = np.array(track)
+    return ball, kick, np.array(times), np.array(track)
+
+
+@pytest.mark.parametrize("incoming_deg", [90.0, 60.0])
+def test_the_predicted_path_matches_mujoco_with_the_spin_kept(incoming_deg):
+    """The model's path at 0.3-1.0 m from the kick point is within 3.5 cm of the simulated one,
+    where the plain two-phase ball (no spin) is off by more than 8 cm at 1 m."""
+    ball, kick, _, track = _spun_kick(incoming_deg)
+    origin, v_in, v0 = (np.array(kick.detail[k]) for k in ("pos", "v_in", "v_out"))
     for dist in (0.3, 0.6, 1.0):
         i = int(np.argmin(abs(np.hypot(*(track - origin).T) - dist)))
         predicted = spun_path_point(ball, v0, v_in, dist)
@@ -74,6 +80,38 @@ def test_the_predicted_path_matches_mujoco_with_the_spin_kept(incoming_deg):
     straight = spun_path_point(ball, v0, np.zeros(2), 1.0)
     i = int(np.argmin(abs(np.hypot(*(track - origin).T) - 1.0)))
     assert np.hypot(*(track[i] - origin - straight)) > 0.08
+
+
+def test_a_receiver_fits_the_spun_path_to_the_detections_since_the_kick():
+    """A MuJoCo ball that kept its spin, seen through 60 Hz-like detections with 1.5 mm noise, and
+    handed to ``ball_path`` with a filtered velocity that lags the bend by 8 degrees (as the world
+    model's straight filter does while the ball slides): the receiver's settled line, fitted to the
+    detections since the kick (``BallState.since_kick``), passes within 10 cm of where the ball
+    rolls 0.5-1.2 s after the kick while the ball still slides (5-8 cm over 20 noise draws: the
+    Coulomb slide with spin describes MuJoCo's spun ball no better; from the true velocity 5-6 cm),
+    within 1.5 cm once its straight roll has been seen (0.5-1.2 cm); from the lagging velocity the
+    line is more than 12 cm off (13-17 cm)."""
+    from sslcombo.stp.skills.ball_path import ball_path
+    from sslcombo.world.state import BallState
+
+    ball, kick, times, track = _spun_kick(90.0, steps=130)
+    rng = np.random.default_rng(3)
+    t_k, v_in = kick.t, np.array(kick.detail["v_in"])
+    late = track[(times > t_k + 0.5) & (times < t_k + 1.2)]
+    assert len(late) > 10
+    c, s = math.cos(math.radians(8.0)), math.sin(math.radians(8.0))
+    for window, fitted_within in ((0.15, 0.10), (0.42, 0.015)):
+        seen = (times > t_k + 0.01) & (times <= t_k + window)
+        det = tuple((float(t), *(p + rng.normal(0.0, 0.0015, 2))) for t, p in zip(times[seen], track[seen]))
+        i = int(np.nonzero(seen)[0][-1])
+        now = float(times[i])
+        v_true = (track[i + 1] - track[i - 1]) / (times[i + 1] - times[i - 1])
+        lagging = np.array([c * v_true[0] - s * v_true[1], s * v_true[0] + c * v_true[1]])
+        state = BallState(track[i].copy(), lagging, True, now, kicked_at=t_k, since_kick=det)
+        fitted = ball_path(state, ball, now, spin=(v_in, t_k))
+        filtered = ball_path(dataclasses.replace(state, since_kick=()), ball, now, spin=(v_in, t_k))
+        assert max(abs(fitted.lateral(p)) for p in late) < fitted_within, window
+        assert max(abs(filtered.lateral(p)) for p in late) > 0.12, window
 
 
 def test_aim_with_spin_puts_the_predicted_path_through_the_target():

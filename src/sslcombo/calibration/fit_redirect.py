@@ -32,6 +32,7 @@ from scipy.optimize import least_squares
 
 from ..errors import ConfigError
 from ..kick_model import PHYSICAL_RANGES, SETTLED_RANGES, RedirectModel
+from ..stp.skills.spin_aim import spin_positions
 from ..world.ball_model import TwoPhaseBall
 from .fit_ball import KickData, fit_launch
 from .tracks import Series
@@ -80,27 +81,6 @@ class RedirectSample:
         if math.isfinite(self.tail_angle):
             return self.tail_angle
         return math.atan2(self.v_settled[1], self.v_settled[0])
-
-
-def spin_positions(ball: TwoPhaseBall, p_c, v_out, w_in, tau) -> np.ndarray:
-    """[m] (n, 2) positions ``tau`` [s] after a kick at ``p_c`` to ``v_out`` with the spin of a ball rolling at ``w_in``."""
-    tau = np.maximum(np.asarray(tau, dtype=float), 0.0)
-    v_out, w_in = np.asarray(v_out, dtype=float), np.asarray(w_in, dtype=float)
-    slip = v_out - w_in
-    s = math.hypot(slip[0], slip[1])
-    if s < 1e-9:
-        t_sl, acc = 0.0, np.zeros(2)
-    else:
-        t_sl = s * (1.0 - ball.k_switch) / ball.acc_slide
-        acc = -ball.acc_slide * slip / s
-    ts = np.minimum(tau, t_sl)[:, None]
-    p = np.asarray(p_c, dtype=float) + v_out * ts + 0.5 * acc * ts * ts
-    v_set = v_out + acc * t_sl
-    sp = math.hypot(v_set[0], v_set[1])
-    if sp > 1e-9:
-        tr = np.clip(tau - t_sl, 0.0, sp / ball.acc_roll)[:, None]
-        p = p + (v_set / sp) * (sp * tr - 0.5 * ball.acc_roll * tr * tr)
-    return p
 
 
 def contact(ball: TwoPhaseBall, data: RedirectData):

@@ -13,9 +13,9 @@ from dataclasses import dataclass, replace
 import numpy as np
 from scipy.optimize import least_squares
 
-from ...calibration.fit_redirect import spin_positions
 from ...world.ball_model import TwoPhaseBall
 from ...world.prediction import switch_speed_of
+from .spin_aim import spin_positions
 from ...world.state import BallState
 
 
@@ -94,10 +94,29 @@ def ball_path(ball: BallState, model: TwoPhaseBall, now: float, min_speed: float
 
 SPUN_FIT_MIN = 4  #: detections after a kick before the spun path is fitted to them
 SPUN_FIT_SCALE = 0.004  #: [m] soft-L1 scale of that fit (a few times vision's noise)
+SETTLE_MARGIN = 0.03  #: [s] detections this long after the fitted end of the slide are of a rolling ball
+TAIL_MIN = 6  #: ... and this many of them are fitted as a straight roll instead
+
+
+def _rolling_tail(model: TwoPhaseBall, tau, xy, tn: float):
+    """(position [m], velocity [m/s]) at ``tn`` [s] after the kick of a rolling ball, from a straight
+    line fitted to its detections ``xy`` at ``tau`` (least squares in time, then the model's rolling
+    deceleration on to ``tn``)."""
+    tm = float(np.mean(tau))
+    a = np.stack([np.ones_like(tau), tau - tm], axis=1)
+    coef = np.linalg.lstsq(a, xy, rcond=None)[0]
+    p, v = coef[0], coef[1]
+    sp = math.hypot(v[0], v[1])
+    if sp < 1e-6:
+        return p, v
+    u = v / sp
+    dt = tn - tm
+    sp_now = max(sp - model.acc_roll * dt, 0.0)
+    return p + u * (sp * dt - 0.5 * model.acc_roll * dt * dt), u * sp_now
 
 
 def _spun_fit(ball: BallState, model: TwoPhaseBall, now: float, spin0, t_kick: float):
-    """(position [m], velocity [m/s]) at ``now`` of the spun path (``fit_redirect.spin_positions``:
+    """(position [m], velocity [m/s]) at ``now`` of the spun path (``spin_aim.spin_positions``:
     kept spin ``spin0`` [m/s] from ``t_kick`` [s]) fitted to the detections since the kick
     (``BallState.since_kick``; kick point and velocity free, 4 numbers), or None with fewer than
     ``SPUN_FIT_MIN`` of them.
@@ -123,6 +142,11 @@ def _spun_fit(ball: BallState, model: TwoPhaseBall, now: float, spin0, t_kick: f
     if not np.all(np.isfinite(r.x)):
         return None
     tn = max(float(now) - float(t_kick), 0.0)
+    slip = r.x[2:4] - spin0
+    t_sl = math.hypot(slip[0], slip[1]) * (1.0 - model.k_switch) / model.acc_slide
+    tail = tau > t_sl + SETTLE_MARGIN
+    if tail.sum() >= TAIL_MIN:  # it rolls: its straight tail, which no slide model can bias
+        return _rolling_tail(model, tau[tail], xy[tail], tn)
     eps = 1e-3
     p_now, p_eps = spin_positions(model, r.x[0:2], r.x[2:4], spin0, np.array([tn, tn + eps]))
     return p_now, (p_eps - p_now) / eps

@@ -9,7 +9,8 @@ rolls after ``t* = |u0| (1 - k) / a_s`` (``k`` the ball's switch ratio ``1 / (1 
 then it rolls straight at ``a_r``. For ``s = 0`` this is exactly the two-phase ball. The path
 bends towards the incoming direction, by 5-20 degrees over a pass.
 
-``spun_path_point`` is where that ball is when it is ``distance`` from the kick point;
+``spin_positions`` is where that ball is at given times after the kick (the calibration's and the
+receiver's fits, ``calibration.fit_redirect`` and ``ball_path``); ``spun_path_point`` is where it is when it is ``distance`` from the kick point;
 ``aim_with_spin`` turns the aim direction of a plain aim (``aim.aim_for_kick`` or
 ``aim.aim_for_speed``) until the predicted path passes through the target at its distance
 (a fixed-point iteration, 2-4 steps for a few degrees of bend).
@@ -69,6 +70,27 @@ def spun_path_point(ball: TwoPhaseBall, v0, spin_v, distance: float) -> np.ndarr
     disc = b * b - float(p_star @ p_star) + distance * distance
     s = -b + math.sqrt(max(disc, 0.0))
     return p_star + vh * min(max(s, 0.0), vs * vs / (2.0 * a_r))
+
+
+def spin_positions(ball: TwoPhaseBall, p_c, v_out, w_in, tau) -> np.ndarray:
+    """[m] (n, 2) positions ``tau`` [s] after a kick at ``p_c`` to ``v_out`` with the spin of a ball rolling at ``w_in``."""
+    tau = np.maximum(np.asarray(tau, dtype=float), 0.0)
+    v_out, w_in = np.asarray(v_out, dtype=float), np.asarray(w_in, dtype=float)
+    slip = v_out - w_in
+    s = math.hypot(slip[0], slip[1])
+    if s < 1e-9:
+        t_sl, acc = 0.0, np.zeros(2)
+    else:
+        t_sl = s * (1.0 - ball.k_switch) / ball.acc_slide
+        acc = -ball.acc_slide * slip / s
+    ts = np.minimum(tau, t_sl)[:, None]
+    p = np.asarray(p_c, dtype=float) + v_out * ts + 0.5 * acc * ts * ts
+    v_set = v_out + acc * t_sl
+    sp = math.hypot(v_set[0], v_set[1])
+    if sp > 1e-9:
+        tr = np.clip(tau - t_sl, 0.0, sp / ball.acc_roll)[:, None]
+        p = p + (v_set / sp) * (sp * tr - 0.5 * ball.acc_roll * tr * tr)
+    return p
 
 
 def _rotate(d: np.ndarray, angle: float) -> np.ndarray:
