@@ -25,6 +25,9 @@ from .model import Calibration
 
 SIM_TIME_CAP = 1800.0  #: [s] the routine's cap on the bed's clock (its default plan uses ~170 s)
 NO_WALL_BUDGET = 1e9  #: [s] results must not depend on the machine's speed
+#: modules outside calibration/ and sim/ whose code decides a calibration's numbers (the ball and
+#: redirect models the fits are made of, the spun path the redirect fit draws)
+FITTED_WITH = ("kick_model.py", "world/ball_model.py", "stp/skills/spin_aim.py")
 
 
 def cache_dir() -> Path:
@@ -36,7 +39,8 @@ def cache_dir() -> Path:
 
 @functools.lru_cache(maxsize=1)
 def _code_hash() -> str:
-    """A hash of the sources that decide a calibration (the routine, the simulator, the plant data)."""
+    """A hash of the sources that decide a calibration (the routine, the simulator, the plant data,
+    the models it fits: ``FITTED_WITH``)."""
     pkg = Path(__file__).resolve().parent.parent
     h = hashlib.sha256()
     for sub in ("calibration", "sim"):
@@ -45,6 +49,9 @@ def _code_hash() -> str:
             h.update(f.read_bytes())
     for f in sorted((pkg / "data").glob("*.toml")):
         h.update(f.read_bytes())
+    for rel in FITTED_WITH:  # the models the fits are made of, outside the two packages
+        h.update(rel.encode())
+        h.update((pkg / rel).read_bytes())
     return h.hexdigest()[:16]
 
 
