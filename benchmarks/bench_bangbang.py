@@ -37,13 +37,13 @@ for _var in ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MK
 import argparse  # noqa: E402
 import platform  # noqa: E402
 import sys  # noqa: E402
-import time  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import _bangbang_before  # noqa: E402
+from timing import cpu_best  # noqa: E402
 
 import math  # noqa: E402
 
@@ -51,16 +51,6 @@ from sslcombo.geometry.field import load_field  # noqa: E402
 from sslcombo.motion import _kernels  # noqa: E402
 from sslcombo.motion.bangbang import time_to_reach  # noqa: E402
 from sslcombo.profiles import load_robot_profile  # noqa: E402
-
-
-def _best(fn, repeats):
-    fn()  # compile / warm up
-    times = []
-    for _ in range(repeats):
-        t0 = time.process_time()
-        fn()
-        times.append(time.process_time() - t0)
-    return min(times)
 
 
 def main() -> None:
@@ -109,9 +99,9 @@ def main() -> None:
             for k in range(22):
                 _bangbang_before._synced_time_flat(*flat[k], old[k])
 
-        t_new = _best(new, args.repeats)
-        t_sca = _best(scalar, args.repeats)
-        t_old = _best(before, max(2, args.repeats // 2))
+        t_new = cpu_best(new, args.repeats)
+        t_sca = cpu_best(scalar, args.repeats)
+        t_old = cpu_best(before, max(2, args.repeats // 2))
         same = bool(np.array_equal(out, ref))
         gain = old - out
         print(f"N(0, {sigma:g}) m/s {1e6 * t_new / n:>11.3f} us {1e6 * t_sca / n:>6.3f} us {1e6 * t_old / n:>6.3f} us "

@@ -27,6 +27,7 @@ import platform  # noqa: E402
 import time  # noqa: E402
 
 import numpy as np  # noqa: E402
+from timing import cpu_best  # noqa: E402
 
 from sslcombo.analysis.arrival import RobotMotion  # noqa: E402
 from sslcombo.analysis.dominant_region import bangbang_map_full, dominant_region_map  # noqa: E402
@@ -53,17 +54,6 @@ def _best(fn, repeats, warm=True):
         t0 = time.perf_counter()
         fn()
         times.append(time.perf_counter() - t0)
-    return min(times)
-
-
-def _cpu_best(fn, repeats):
-    """Best CPU time [s] of this process over ``repeats`` calls (less disturbed than wall clock)."""
-    fn()
-    times = []
-    for _ in range(repeats):
-        t0 = time.process_time()
-        fn()
-        times.append(time.process_time() - t0)
     return min(times)
 
 
@@ -106,8 +96,8 @@ def main() -> None:
         m = dominant_region_map(field, ours, theirs, 0.05, "bang-bang", dtype=dt)
         full = bangbang_map_full(m.xs, m.ys, ours, theirs, dt)
         same = all(np.array_equal(a, b) for a, b in zip((m.time, m.margin, m.winner, m.ours), full))
-        t_bb = _cpu_best(lambda: dominant_region_map(field, ours, theirs, 0.05, "bang-bang", dtype=dt), 5)
-        t_full = _cpu_best(lambda: bangbang_map_full(m.xs, m.ys, ours, theirs, dt), 3)
+        t_bb = cpu_best(lambda: dominant_region_map(field, ours, theirs, 0.05, "bang-bang", dtype=dt), 5)
+        t_full = cpu_best(lambda: bangbang_map_full(m.xs, m.ys, ours, theirs, dt), 3)
         print(f"bang-bang 5 cm {np.dtype(dt).name}: branch-and-bound {1e3 * t_bb:.1f} ms CPU vs every robot at every "
               f"cell {1e3 * t_full:.1f} ms -> {t_full / t_bb:.1f}x, maps bit-identical: {same} "
               f"(issue 17: 163 ms -> 20 ms needs >= 8.2x)")
