@@ -13,25 +13,18 @@ import base64
 import json
 import math
 import time
-from pathlib import Path
 
 import pytest
 
-from viewer_browser_util import ServerThread
+from viewer_browser_util import ARTIFACTS, TEAM_RGB, ServerThread, close
 from sslcombo.viewer.sources import RecordingSource
 
 pytestmark = [pytest.mark.browser, pytest.mark.timeout(120)]
 
-ARTIFACTS = Path(__file__).resolve().parents[2] / "test-artifacts"
 
 
-TEAM_RGB = {"blue": (0x1E, 0x5C, 0xFF), "yellow": (0xFF, 0xD6, 0x00)}
 BALL_RGB = (0xFF, 0x7A, 0x00)
 GRASS_RGB = (0x2F, 0x7A, 0x34)
-
-
-def close(rgb, want, tol=40) -> bool:
-    return all(abs(a - b) <= tol for a, b in zip(rgb, want))
 
 
 def pixel(page, x: float, y: float):

@@ -8,18 +8,11 @@ import json
 import pytest
 from websockets.asyncio.client import connect
 
+from viewer_ws_util import recv_until
 from sslcombo.viewer.server import ViewerServer
 from sslcombo.viewer.sources import RecordingSource
 
 pytestmark = pytest.mark.timeout(60)
-
-
-async def recv_until(ws, kind: str, pred=lambda m: True, limit: int = 400) -> dict:
-    for _ in range(limit):
-        m = json.loads(await ws.recv())
-        if m["type"] == kind and pred(m):
-            return m
-    raise AssertionError(f"no {kind!r} message")
 
 
 def test_changing_the_model_while_paused_redraws(recording_file):

@@ -10,6 +10,7 @@ import pytest
 from websockets.asyncio.client import connect
 from websockets.exceptions import ConnectionClosed, InvalidStatus
 
+from viewer_ws_util import recv_until
 from sslcombo import recording
 from sslcombo.viewer.messages import MAX_MESSAGE_BYTES
 from sslcombo.viewer.server import ViewerServer
@@ -31,14 +32,6 @@ async def http_get(port: int, raw_path: str, host: str | None = None) -> tuple[i
     writer.close()
     head, _, body = data.partition(b"\r\n\r\n")
     return int(head.split()[1]), body
-
-
-async def recv_until(ws, kind: str, pred=lambda m: True, limit: int = 400) -> dict:
-    for _ in range(limit):
-        m = json.loads(await ws.recv())
-        if m["type"] == kind and pred(m):
-            return m
-    raise AssertionError(f"no {kind!r} message")
 
 
 class Running:

@@ -20,19 +20,13 @@ from pathlib import Path
 
 import pytest
 
-from viewer_browser_util import ServerThread
+from viewer_browser_util import ARTIFACTS, TEAM_RGB, ServerThread, close
 from sslcombo.viewer.sources import RecordingSource
 
 pytestmark = [pytest.mark.browser, pytest.mark.timeout(120)]
 
-ARTIFACTS = Path(__file__).resolve().parents[2] / "test-artifacts"
-TEAM_RGB = {"blue": (0x1E, 0x5C, 0xFF), "yellow": (0xFF, 0xD6, 0x00)}
 BALL_SPEED_RGB = (0xFF, 0x7A, 0x00)
 SUCCESS_RGB = (0x4C, 0xD9, 0x64)
-
-
-def close(rgb, want, tol=45) -> bool:
-    return all(abs(a - b) <= tol for a, b in zip(rgb, want))
 
 
 def wait_until(page, js: str, arg=None, timeout: float = 15.0):
@@ -223,7 +217,7 @@ def test_plots_markers_zoom_selection_labels_and_legend(browser, episode_file, e
             page.evaluate("window.sslViewer.redraw()")
             time.sleep(0.1)
             for r in fr["robots"]:  # still drawn where the transform puts them
-                assert close(field_rgb(page, r["x"], r["y"]), TEAM_RGB[r["team"]]), r
+                assert close(field_rgb(page, r["x"], r["y"]), TEAM_RGB[r["team"]], 45), r
             p0 = page.evaluate("() => window.sslViewer.worldToCanvas(0, 0)")
             page.mouse.move(box["x"] + 100, box["y"] + 100)
             page.mouse.down()
@@ -235,7 +229,7 @@ def test_plots_markers_zoom_selection_labels_and_legend(browser, episode_file, e
             page.evaluate("window.sslViewer.redraw()")
             time.sleep(0.1)
             for r in fr["robots"]:
-                assert close(field_rgb(page, r["x"], r["y"]), TEAM_RGB[r["team"]]), r
+                assert close(field_rgb(page, r["x"], r["y"]), TEAM_RGB[r["team"]], 45), r
             labels = page.evaluate("window.sslViewer.state.labels")
             assert no_overlaps(labels)
             ARTIFACTS.mkdir(exist_ok=True)

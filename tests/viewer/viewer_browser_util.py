@@ -1,4 +1,5 @@
-"""Helpers of the browser tests: the viewer server in a background thread, and Debian's chromium."""
+"""Helpers of the browser tests: the viewer server in a background thread, Debian's chromium,
+where screenshots go, and the colours the pixel checks compare."""
 
 from __future__ import annotations
 
@@ -6,10 +7,19 @@ import asyncio
 import os
 import shutil
 import threading
+from pathlib import Path
 
 import pytest
 
 from sslcombo.viewer.server import ViewerServer
+
+ARTIFACTS = Path(__file__).resolve().parents[2] / "test-artifacts"  #: screenshots of the browser tests
+TEAM_RGB = {"blue": (0x1E, 0x5C, 0xFF), "yellow": (0xFF, 0xD6, 0x00)}  #: the robots' fill colours
+
+
+def close(rgb, want, tol=40) -> bool:
+    """Each channel of ``rgb`` within ``tol`` of ``want``."""
+    return all(abs(a - b) <= tol for a, b in zip(rgb, want))
 
 CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
                  "--disable-background-networking", "--disable-component-update", "--disable-sync"]
