@@ -6,16 +6,21 @@ through the drive limits), the robot nearest the ball of each team chases it wit
 armed (ON_CONTACT), so the ball is kicked around, bounces off walls and robots, and vision frames
 (60 Hz, realistic profile: with its 10 ms command delay and 3 % lost commands) are produced.
 The controller's run is recorded and replayed by the simulator alone (deterministic: checked),
-so "sim s / CPU s" is the simulator's own rate. The baseline, measured in the same run, is raw
-``mujoco.mj_step`` on the same model and start state for the same number of physics steps, with
-the robots moving at constant velocity and no Python layer. Rates are simulated seconds per
-CPU second of this (single-threaded) process, which is what one free core gives and is far less
-disturbed than wall-clock time on a shared machine; the wall-clock rate (with the controller) is
-printed too. "in mj_step" is the share of a third, instrumented replay spent inside MuJoCo (the
-scene's contacts make its steps dearer than the baseline's); "ceiling" is the ratio the scene
-would have with none of our per-step overhead (ratio / that share), "mj_step calls / step" how
-often a control step's physics is split (vision captures, packets, kicks, and single steps while
-a robot can reach the ball). Printed: a table with the rates and their ratio.
+so "ours" is the simulator's own rate: once with the commands as lists of ``RobotCommand`` (as
+the runner sends them) and once as ``CommandArrays`` (the array form, the same step bit for bit).
+The baseline, measured in the same run, is raw ``mujoco.mj_step`` on the same model and the
+scene's own states: each control step's state, as the simulator had it at its first physics
+step, is set and stepped ``substeps`` physics steps in one call, with no Python layer (so the
+same contacts, robot against robot and ball, as the scene; the cost of setting the states is
+taken off). Rates are simulated seconds per CPU second of this (single-threaded) process, which
+is what one free core gives and is far less disturbed than wall-clock time on a shared machine;
+the wall-clock rate (with the controller) is printed too. "in mj_step" is the share of a third,
+instrumented replay spent inside MuJoCo; "ceiling" is the ratio the scene would have with none
+of our per-step overhead (ratio / that share), "mj_step calls / step" how often a control step's
+physics is split (vision captures, packets, kicks, and single steps while a robot can reach the
+ball). The old baseline (before issue 17's third round), raw ``mj_step`` from the start state
+with every robot moving in parallel (no robot contacts), is printed as its own column. Printed:
+a table with the rates and their ratios.
 
     .venv/bin/python benchmarks/bench_sim.py [--seconds 20] [--repeat 3]
     .venv/bin/python benchmarks/bench_sim.py --ball     # the ball calibration and restitution figures
@@ -35,7 +40,7 @@ from rich.console import Console
 from rich.table import Table
 
 from sslcombo.frames import KickMode, RobotCommand
-from sslcombo.sim import SimConfig, Simulator, robot_specs
+from sslcombo.sim import CommandArrays, SimConfig, Simulator, robot_specs
 
 WARMUP = 20  #: control steps run before timing
 SCENES = (("3v1", "f180-2006", "cmrd2006", 3, 1), ("6v6", "div-b", "modern", 6, 6), ("11v11", "div-a", "modern", 11, 11))
@@ -102,20 +107,53 @@ def _controller(sim: Simulator, rng: np.random.Generator):
 
 class _TimedMujoco:
     """Stands in for the ``mujoco`` module inside the simulator: times ``mj_step`` (CPU time of
-    the process; the share is taken against the same run's total, timer overhead included in both)."""
+    the process; the share is taken against the same run's total, timer overhead included in both),
+    and keeps MuJoCo's state at the first ``mj_step`` of each control step (``mark()`` starts one):
+    the states the raw baseline replays."""
 
     def __init__(self) -> None:
         self.spent = 0.0
         self.calls = 0
+        self.states: list[tuple[np.ndarray, np.ndarray]] = []
+        self._new_step = False
 
     def __getattr__(self, name):
         return getattr(mujoco, name)
 
+    def mark(self) -> None:
+        self._new_step = True
+
     def mj_step(self, m, d, nstep=1):
+        if self._new_step:
+            self.states.append((d.qpos.copy(), d.qvel.copy()))
+            self._new_step = False
         t = time.process_time()
         mujoco.mj_step(m, d, nstep)
         self.spent += time.process_time() - t
         self.calls += 1
+
+
+def raw_rate(model, states, substeps: int, repeat: int = 3) -> float:
+    """[physics steps per CPU s] raw ``mj_step`` on the scene's own states: each control step's
+    state (as the simulator had it at its first physics step: robot velocities after the drive)
+    is set, then one ``mj_step(model, data, substeps)``; the same contacts as the scene, with no
+    Python layer. The cost of setting the states (the same loop without ``mj_step``) is taken
+    off. Best of ``repeat``."""
+    d = mujoco.MjData(model)
+    best = math.inf
+    for _ in range(repeat):
+        t = time.process_time()
+        for q, v in states:
+            d.qpos[:] = q
+            d.qvel[:] = v
+            mujoco.mj_step(model, d, substeps)
+        t = time.process_time() - t
+        t0 = time.process_time()
+        for q, v in states:
+            d.qpos[:] = q
+            d.qvel[:] = v
+        best = min(best, t - (time.process_time() - t0))
+    return len(states) * substeps / best
 
 
 def run_scene(field: str, profile: str, blue: int, yellow: int, seconds: float, seed: int = 0,
@@ -123,13 +161,16 @@ def run_scene(field: str, profile: str, blue: int, yellow: int, seconds: float, 
     """One scene: the test controller drives it once (timed: simulator + controller, CPU and wall
     clock), recording its commands and ball resets; the simulator alone then replays them on a
     fresh, identical simulator (timed: the simulator's rate; the same seed gives the same run,
-    checked), and once more with ``mj_step`` timed (its share). The raw baseline is measured first."""
+    checked), once with the commands as ``RobotCommand`` lists and once as ``CommandArrays``, and
+    once more with ``mj_step`` timed (its share, and the states of the raw baseline). The old
+    baseline, raw ``mj_step`` from the start state with every robot moving in parallel (no robot
+    contacts), is measured first."""
     import sslcombo.sim.simulator as simulator_module
 
     sim, rng = _setup(field, profile, blue, yellow, seed, control_dt)
     ctrl = _controller(sim, rng)
     steps = int(round(seconds / sim.config.control_dt))
-    # baseline: raw mj_step on a copy of the same start state, robots moving, no Python layer
+    # the old baseline: raw mj_step on a copy of the same start state, robots moving apart, no Python layer
     m = sim.model
     d = mujoco.MjData(m)
     d.qpos[:] = sim.data.qpos
@@ -139,7 +180,7 @@ def run_scene(field: str, profile: str, blue: int, yellow: int, seconds: float, 
     nphys = steps * sim.config.substeps
     t0 = time.process_time()
     mujoco.mj_step(m, d, nphys)
-    raw = time.process_time() - t0
+    apart = time.process_time() - t0
     truth = sim.truth()
     script: list = []  # (commands, ball reset or None) per step, warm-up included
     for _ in range(WARMUP):  # loads the numba kernels and warms caches; not timed
@@ -166,8 +207,9 @@ def run_scene(field: str, profile: str, blue: int, yellow: int, seconds: float, 
     with_ctrl = time.process_time() - t0
     wall = time.perf_counter() - w0
     final = sim.data.qpos.copy()
+    arrays = [(CommandArrays.of(cmds, sim.index), reset) for cmds, reset in script]
 
-    def replay(timed=None) -> float:
+    def replay(script, timed=None) -> float:
         rsim, _ = _setup(field, profile, blue, yellow, seed, control_dt)
         for cmds, _ in script[:WARMUP]:
             rsim.step(cmds)
@@ -176,6 +218,8 @@ def run_scene(field: str, profile: str, blue: int, yellow: int, seconds: float, 
         try:
             t = time.process_time()
             for cmds, reset in script[WARMUP:]:
+                if timed is not None:
+                    timed.mark()
                 rsim.step(cmds)
                 if reset is not None:
                     rsim.place_ball(*reset)
@@ -186,11 +230,14 @@ def run_scene(field: str, profile: str, blue: int, yellow: int, seconds: float, 
             raise RuntimeError("the replay differs from the recorded run: the simulator is not deterministic")
         return t
 
-    ours = replay()
+    ours = replay(script)
+    ours_arrays = replay(arrays)
     timed = _TimedMujoco()
-    share_total = replay(timed)
+    share_total = replay(script, timed)
     sim_s = steps * sim.config.control_dt
-    return {"ours": sim_s / ours, "ours_with_ctrl": sim_s / with_ctrl, "raw": sim_s / raw,
+    raw = raw_rate(m, timed.states, sim.config.substeps) * sim.config.physics_dt
+    return {"ours": sim_s / ours, "ours_arrays": sim_s / ours_arrays, "ours_with_ctrl": sim_s / with_ctrl,
+            "raw": raw, "apart": sim_s / apart,
             "wall_with_ctrl": sim_s / wall, "physics_share": timed.spent / max(share_total, 1e-9),
             "calls_per_step": timed.calls / steps,
             "kicks": kicks, "touches": touches, "frames": frames}
@@ -384,24 +431,30 @@ def main() -> None:
         motion_effects_report()
         return
     table = Table(title=f"embedded simulator, 1 ms physics / {args.control_dt * 1000:g} ms control, {args.seconds:g} s "
-                        f"per scene, best of "
-                        f"{args.repeat}, one core")
-    for col in ("scene", "field", "sim s / CPU s", "incl. test controller", "(same, wall clock)", "raw mj_step",
-                "ratio", "in mj_step", "ceiling", "mj_step calls / step", "kicks", "touches", "frames"):
+                        f"per scene, best of {args.repeat}, one core (rates: simulated s per CPU s)")
+    for col in ("scene", "field", "ours, RobotCommand", "ours, CommandArrays", "incl. test controller",
+                "(same, wall clock)", "raw mj_step, same states", "ratio, RobotCommand", "ratio, CommandArrays",
+                "in mj_step", "ceiling", "mj_step calls / step", "old baseline (robots apart)", "kicks", "touches",
+                "frames"):
         table.add_column(col, justify="right")
     for name, field, profile, nb, ny in SCENES:
         runs = [run_scene(field, profile, nb, ny, args.seconds, seed=k, control_dt=args.control_dt)
                 for k in range(args.repeat)]
-        best = max(runs, key=lambda r: r["ours"])
-        raw = max(r["raw"] for r in runs)
-        table.add_row(name, field, f"{best['ours']:.0f}x", f"{best['ours_with_ctrl']:.0f}x",
-                      f"{best['wall_with_ctrl']:.0f}x", f"{raw:.0f}x",
-                      f"{best['ours'] / raw:.2f}", f"{100 * best['physics_share']:.0f} %",
-                      f"{best['ours'] / raw / max(best['physics_share'], 1e-9):.2f}", f"{best['calls_per_step']:.2f}",
+        best = max(runs, key=lambda r: r["ours"] / r["raw"])
+        table.add_row(name, field, f"{best['ours']:.0f}x", f"{best['ours_arrays']:.0f}x", f"{best['ours_with_ctrl']:.0f}x",
+                      f"{best['wall_with_ctrl']:.0f}x", f"{best['raw']:.0f}x",
+                      f"{best['ours'] / best['raw']:.2f}", f"{best['ours_arrays'] / best['raw']:.2f}",
+                      f"{100 * best['physics_share']:.0f} %",
+                      f"{best['ours'] / best['raw'] / max(best['physics_share'], 1e-9):.2f}",
+                      f"{best['calls_per_step']:.2f}", f"{best['apart']:.0f}x",
                       str(best["kicks"]), str(best["touches"]), str(best["frames"]))
-    Console(width=150).print(table)
-    print("ceiling: the ratio with none of our per-step overhead (ratio / share in mj_step); below 1 where the "
-          "scene's contacts make its physics steps dearer than the baseline's")
+        print("  ", name, "ratio (RobotCommand / CommandArrays) of each run:",
+              ", ".join(f"{r['ours'] / r['raw']:.2f} / {r['ours_arrays'] / r['raw']:.2f}" for r in runs), flush=True)
+    Console(width=200).print(table)
+    print("ratio: ours / raw mj_step on the same model and the scene's own states (each run its own baseline; the run "
+          "with the best ratio shown). ceiling: the ratio with none of our per-step overhead (ratio / share in "
+          "mj_step); below 1 where MuJoCo runs slower inside the simulator than alone (caches). old baseline: raw "
+          "mj_step from the start state with the robots moving apart (no robot contacts), as before this round")
 
 
 if __name__ == "__main__":

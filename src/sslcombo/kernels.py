@@ -27,7 +27,7 @@ from .cache import default_cache_dir
 
 #: the modules that define numba kernels (``tests/test_kernels_warmup.py`` checks the list is complete)
 KERNEL_MODULES = ("sslcombo.motion._kernels", "sslcombo.analysis._kernels", "sslcombo.sim.limits",
-                  "sslcombo.sim.contact_scan", "sslcombo.sim.vision", "sslcombo.stp.success_features",
+                  "sslcombo.sim.radio", "sslcombo.sim.contact_scan", "sslcombo.sim.vision", "sslcombo.stp.success_features",
                   "sslcombo.world.kick_fit", "sslcombo.stp.skills.aim_kernels",
                   "sslcombo.stp.skills.shot_kernels",
                   "sslcombo.stp.skills.corridor_kernel")

@@ -11,11 +11,12 @@ from sslcombo.errors import ConfigError, InputError
 from sslcombo.frames import KickMode, RobotCommand
 from sslcombo.profiles import load_robot_profile, load_vision_profile
 from sslcombo.geometry.field import load_field
-from sslcombo.sim import RobotSpec, SimConfig, SimulationError, Simulator, robot_specs
+from sslcombo.sim import CommandArrays, RobotSpec, SimConfig, SimulationError, Simulator, robot_specs
 
 
-def scripted_run(seed, steps=200):
-    """A busy little scene: robots driving, a pass, kicks with errors, noisy vision."""
+def scripted_run(seed, steps=200, arrays=False):
+    """A busy little scene: robots driving, a pass, kicks with errors, noisy vision (``arrays``: the
+    commands sent as ``CommandArrays``)."""
     sim = make_sim(blue=2, yellow=1, vision="realistic", seed=seed, field="f180-2006")
     sim.arrange({("blue", 0): (-1.0, 0.0, 0.0), ("blue", 1): (1.0, 0.1, math.pi), ("yellow", 0): (0.0, 0.8, -1.0)},
                 ball=(-1.0 + 0.08 + 0.0215 + 0.002, 0.0))
@@ -25,9 +26,10 @@ def scripted_run(seed, steps=200):
                              kick_mode=KickMode.IMMEDIATE if k == 0 else KickMode.NONE),
                 RobotCommand("blue", 1, left=0.2, angular=0.5, kick_speed=2.0, kick_mode=KickMode.ON_CONTACT),
                 RobotCommand("yellow", 0, forward=0.5, angular=-0.3)]
-        obs = sim.step(cmds)
+        obs = sim.step(CommandArrays.of(cmds, sim.index) if arrays else cmds)
         t = obs.truth
-        rows.append(np.concatenate([t.ball_pos, t.ball_vel, *[np.r_[r.pos, r.theta, r.vel, r.omega] for r in t.robots.values()]]))
+        rows.append(np.concatenate([t.ball_pos, t.ball_vel, t.ball_spin,
+                                    *[np.r_[r.pos, r.theta, r.vel, r.omega] for r in t.robots.values()]]))
         for f in obs.frames:
             frames.append([f.t_capture] + [c for b in f.balls for c in (b.x, b.y)] +
                           [c for r in f.robots_blue + f.robots_yellow for c in (r.x, r.y, r.orientation)])
@@ -41,6 +43,30 @@ def test_same_seed_gives_bit_identical_trajectories_and_frames():
     assert fa == fb
     c, fc, _ = scripted_run(8)
     assert not np.array_equal(a, c) or fa != fc  # the seed matters (kick errors, vision noise)
+
+
+def test_command_arrays_give_the_same_run_as_robot_commands():
+    a, fa, ea = scripted_run(7)
+    b, fb, eb = scripted_run(7, arrays=True)
+    assert np.array_equal(a, b) and fa == fb and ea == eb
+
+
+def test_bad_command_arrays_are_refused_by_name():
+    sim = make_sim(blue=2)
+    ok = CommandArrays(np.zeros((2, 3)), np.zeros(2), np.zeros(2, dtype=np.int8))
+    sim.step(ok)
+    bad = [(ok._replace(motion=np.zeros((3, 3))), "motion"), (ok._replace(kick_mode=np.zeros(2)), "dtype"),
+           (ok._replace(kick_mode=np.array([0, 3])), "kick_mode"),
+           (ok._replace(motion=np.array([[0.0, math.nan, 0.0], [0.0, 0.0, 0.0]])), "finite"),
+           (ok._replace(kick_speed=np.array([math.inf, 0.0])), "finite"),
+           (ok._replace(kick_speed=np.array([-1.0, 0.0])), ">= 0")]
+    for cmd, what in bad:
+        with pytest.raises(InputError, match=what):
+            sim.step(cmd)
+    fast = ok._replace(kick_speed=np.array([9.0, 9.0]), kick_mode=np.array([2, 0]))
+    with pytest.warns(UserWarning, match="blue 0 exceeds"):
+        sim.step(fast)
+    assert sim.commands_in_force.kick_speed.tolist() == [4.0, 0.0]  # clamped; no kick: 0, as RobotCommand
 
 
 def test_control_dt_must_be_a_multiple_of_physics_dt():

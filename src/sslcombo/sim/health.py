@@ -18,6 +18,9 @@ WARNINGS = (("bad acceleration", mujoco.mjtWarning.mjWARN_BADQACC),
             ("contact buffer full", mujoco.mjtWarning.mjWARN_CONTACTFULL),
             ("constraint buffer full", mujoco.mjtWarning.mjWARN_CNSTRFULL))
 
+_BADQACC, _BADQPOS, _BADQVEL = (int(mujoco.mjtWarning.mjWARN_BADQACC), int(mujoco.mjtWarning.mjWARN_BADQPOS),
+                                int(mujoco.mjtWarning.mjWARN_BADQVEL))
+
 
 class SimulationError(SslComboError, RuntimeError):
     """MuJoCo became unstable or the state stopped being finite."""
@@ -29,12 +32,15 @@ class Health:
     def __init__(self, data: mujoco.MjData) -> None:
         self.data = data
         self._qpos = data.qpos  # a view: reading it through ``data`` makes a new array every time
-        w = data.warning
         self._counts = self._numbers()
-        self._acc = w[mujoco.mjtWarning.mjWARN_BADQACC]
-        self._bad_qpos = w[mujoco.mjtWarning.mjWARN_BADQPOS]
-        self._bad_qvel = w[mujoco.mjtWarning.mjWARN_BADQVEL]
-        self._sum = self._acc.number + self._bad_qpos.number + self._bad_qvel.number
+        # a view of the warning counters: reading them as attributes of the bindings' warning
+        # structs costs a microsecond each, this once per control step
+        self._wn = data.warning.number
+        self._sum = self._bad_sum()
+
+    def _bad_sum(self) -> int:
+        w = self._wn
+        return int(w[_BADQACC] + w[_BADQPOS] + w[_BADQVEL])
 
     def _numbers(self) -> tuple[int, ...]:
         w = self.data.warning
@@ -43,9 +49,11 @@ class Health:
     def check(self, t: float) -> None:
         """Raise SimulationError if MuJoCo warned since the last check or the ball left the floor (at ``t`` [s])."""
         z = self._qpos[2]
-        total = self._acc.number + self._bad_qpos.number + self._bad_qvel.number
+        w = self._wn
+        total = w[_BADQACC] + w[_BADQPOS] + w[_BADQVEL]
         if total == self._sum and 0.0 <= z <= 1.0:
             return
+        total = int(total)
         w = self._numbers()
         what = [name for (name, _), a, b in zip(WARNINGS, w, self._counts) if a != b]
         self._counts = w

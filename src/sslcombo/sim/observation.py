@@ -84,6 +84,56 @@ class TruthState:
         return np.array([self.ball_vel[0] - r * self.ball_spin[1], self.ball_vel[1] + r * self.ball_spin[0]])
 
 
+_SPIN = TruthState.__dict__["ball_spin"]  # the field's slot, under SimTruth's property
+
+
+class SimTruth(TruthState):
+    """The embedded simulator's ``TruthState``: the same fields, but ``ball_spin`` is computed when
+    first read, from the ball's quaternion and body-frame angular velocity in the state snapshot
+    (only the kicker and ``ball_slip`` read it, and it costs a few microseconds per step)."""
+
+    __slots__ = ("_qp", "_qv")
+
+    @property
+    def ball_spin(self) -> np.ndarray:
+        """[rad/s] (3,) angular velocity, world frame."""
+        spin = _SPIN.__get__(self)
+        if spin is None:
+            # the free joint's angular velocity is in the ball's frame: rotate it by the ball's
+            # quaternion (w, x, y, z): v + 2 w (u x v) + 2 u x (u x v), u = (x, y, z)
+            w, x, y, z = self._qp[3:7].tolist()
+            a, b, c = self._qv[3:6].tolist()
+            tx, ty, tz = 2.0 * (y * c - z * b), 2.0 * (z * a - x * c), 2.0 * (x * b - y * a)
+            spin = np.array([a + w * tx + (y * tz - z * ty), b + w * ty + (z * tx - x * tz),
+                             c + w * tz + (x * ty - y * tx)])
+            _SPIN.__set__(self, spin)
+        return spin
+
+    @ball_spin.setter
+    def ball_spin(self, value) -> None:  # the dataclass's __init__, replace and unpickling set it
+        _SPIN.__set__(self, value)
+
+
+_TRUTH_SLOTS = (tuple(TruthState.__dict__[k].__set__ for k in ("time", "ball_pos", "ball_vel", "robots", "ball_height"))
+                + (_SPIN.__set__, SimTruth.__dict__["_qp"].__set__, SimTruth.__dict__["_qv"].__set__))
+
+
+def sim_truth(time: float, qp: np.ndarray, qv: np.ndarray, robots: Mapping, _new=object.__new__,
+              _s=_TRUTH_SLOTS) -> SimTruth:
+    """The ``SimTruth`` of a snapshot ``qp``/``qv`` (copies of MuJoCo's qpos/qvel, the ball's free
+    joint first), built by its slots (no dataclass ``__init__``: one per step)."""
+    o = _new(SimTruth)
+    _s[0](o, time)
+    _s[1](o, qp[0:2])
+    _s[2](o, qv[0:2])
+    _s[3](o, robots)
+    _s[4](o, float(qp[2]))
+    _s[5](o, None)
+    _s[6](o, qp)
+    _s[7](o, qv)
+    return o
+
+
 @dataclass(frozen=True, slots=True)
 class RobotFeedback:
     """What a robot's own sensors report for the last step."""

@@ -36,8 +36,9 @@ from .events import BallEvents
 from .health import Health, SimulationError
 from .kicker import NO_KICK_DUE, Kicker
 from .mjcf import build_mjcf
-from .observation import Observation, RobotTruths, SimEvent, TruthState
+from .observation import Observation, RobotTruths, SimEvent, TruthState, sim_truth
 from .radio import CommandsInForce, Radio, RadioPacket
+from .records import observation
 from .vision import Camera
 
 __all__ = ["BALL_QPOS", "BALL_QVEL", "SimulationError", "Simulator"]
@@ -244,21 +245,16 @@ class Simulator:
 
     # -- state ------------------------------------------------------------------------------
     def truth(self) -> TruthState:
-        """The true state now (the robots' entries are built when first read)."""
+        """The true state now (the robots' entries and the ball's spin are computed when first read)."""
         qp = self._qpos.copy()
         qv = self._qvel.copy()
-        robots = RobotTruths(self._keys, self.index, qp, qv, BALL_QPOS, BALL_QVEL)
-        # the free joint's angular velocity is in the ball's frame: rotate it by the ball's
-        # quaternion (w, x, y, z): v + 2 w (u x v) + 2 u x (u x v), u = (x, y, z)
-        w, x, y, z = qp[3:7].tolist()
-        a, b, c = qv[3:6].tolist()
-        tx, ty, tz = 2.0 * (y * c - z * b), 2.0 * (z * a - x * c), 2.0 * (x * b - y * a)
-        spin = np.array([a + w * tx + (y * tz - z * ty), b + w * ty + (z * tx - x * tz), c + w * tz + (x * ty - y * tx)])
-        return TruthState(self._step_count * self._dt, qp[0:2], qv[0:2], robots, float(qp[2]), spin)
+        return sim_truth(self._step_count * self._dt, qp, qv, RobotTruths(self._keys, self.index, qp, qv, BALL_QPOS,
+                                                                          BALL_QVEL))
 
     # -- stepping ---------------------------------------------------------------------------
     def step(self, commands: Sequence[RobotCommand] = ()) -> Observation:
-        """Advance one control period. Robots without a command are commanded to stop."""
+        """Advance one control period. ``commands``: ``RobotCommand``s (robots without one are commanded
+        to stop) or one ``CommandArrays`` (every robot, by index; the same step, bit for bit)."""
         self.radio.send(commands, self._step_count, self.rng)
         events: list[SimEvent] = []
         kicked: set[int] = set()
@@ -270,7 +266,7 @@ class Simulator:
         feedback = self.ball_events.end_step(cand, t, qpos[0], qpos[1], events, kicked)
         camera = self._camera
         frames = camera.deliver(sc) if camera.has_due(sc) else ()
-        return Observation(t, frames, self.truth(), feedback, tuple(events))
+        return observation(t, frames, self.truth(), feedback, tuple(events))
 
     def _advance(self, end: int, events: list, kicked: set) -> np.ndarray:
         """Step MuJoCo to physics step ``end``: packets arrive, kicks fire, the camera captures, touches

@@ -17,6 +17,7 @@ import numpy as np
 
 from ..frames import BallDetection, RobotDetection, VisionFrame
 from ..profiles import VisionProfile
+from .records import ball_detection, robot_detection, vision_frame
 
 
 @numba.njit(cache=True)
@@ -108,18 +109,19 @@ class Camera:
         t = step * self._dt
         balls: tuple[BallDetection, ...] = ()
         if u[1] >= p.ball_miss:
-            balls = (BallDetection(float(ball_pos[0] + p.ball_sigma * noise[0]),
-                                   float(ball_pos[1] + p.ball_sigma * noise[1])),)
+            balls = (ball_detection(float(ball_pos[0] + p.ball_sigma * noise[0]),
+                                    float(ball_pos[1] + p.ball_sigma * noise[1])),)
         rows = noisy_poses(q, noise, self._sigma).tolist()
         ids = self._ids
         seen = (u[2:] >= p.robot_miss).tolist() if p.robot_miss > 0 else None
         teams = ([], [])
+        det = robot_detection  # the same records as RobotDetection(...), a third of the time (sim.records)
         for team, rows_of in zip(teams, (self._blue, self._yellow)):  # plain loops: no comprehension frames
             for k in rows_of:
                 if seen is None or seen[k]:
                     r = rows[k]
-                    team.append(RobotDetection(ids[k][1], r[0], r[1], r[2]))
-        frame = VisionFrame(number, t, t + p.delay, 0, balls, tuple(teams[0]), tuple(teams[1]))
+                    team.append(det(ids[k][1], r[0], r[1], r[2]))
+        frame = vision_frame(number, t, t + p.delay, 0, balls, tuple(teams[0]), tuple(teams[1]))
         self._pending.append((step + self._delay_steps, frame))
 
     def has_due(self, step: int) -> bool:
