@@ -26,7 +26,7 @@ from sslcombo.profiles import load_robot_profile, load_vision_profile
 from sslcombo.runner.outcome import OUTCOMES, EpisodeReferee
 from sslcombo.runner.setup import ROLE_IDS
 from sslcombo.scenario import load_scenario
-from sslcombo.sim import RobotSpec, SimConfig
+from sslcombo.sim import CommandArrays, RobotSpec, SimConfig
 from sslcombo.sim.rsim_backend import RsimEngine
 from sslcombo.sim.rsim_field import BALL_RADIUS, KICKER_OFFSET, map_field
 
@@ -208,16 +208,18 @@ def test_without_rsim_the_engine_says_how_to_install_it(monkeypatch):
 
 
 def test_same_seed_same_run():
-    def one():
+    def one(arrays=False):
         sim = engine(blue=1, yellow=1, vision="realistic", profile_exact=False, seed=5)
         sim.arrange({("blue", 0): (-1.0, 0.0, 0.0), ("yellow", 0): (1.0, 0.3, math.pi)}, ball=(-1.0 + AT_PLATE, 0.0))
-        obs = run(sim, 0.8, lambda k: [RobotCommand("blue", 0, forward=0.3, kick_speed=2.0,
-                                                    kick_mode=KickMode.ON_CONTACT),
-                                       RobotCommand("yellow", 0, left=0.2)])
+        cmds = [RobotCommand("blue", 0, forward=0.3, kick_speed=2.0, kick_mode=KickMode.ON_CONTACT),
+                RobotCommand("yellow", 0, left=0.2)]
+        obs = [sim.step(CommandArrays.of(cmds, sim.index) if arrays else cmds) for _ in range(80)]  # 0.8 s
         return ([(f.t_capture, f.balls, f.robots_blue, f.robots_yellow) for o in obs for f in o.frames],
-                [tuple(o.truth.ball_pos) for o in obs], sim.commands_lost)
+                [tuple(o.truth.ball_pos) for o in obs], sim.commands_lost, [e.kind for o in obs for e in o.events])
 
-    assert one() == one()
+    first = one()
+    assert first == one() == one(arrays=True)  # CommandArrays: the same run
+    assert "kick" in first[3]
 
 
 def test_pass_redirect_and_shot_are_kick_events_of_the_right_robots():

@@ -132,6 +132,35 @@ class CommandsInForce(NamedTuple):
         return cls(np.zeros((n, 3)), np.zeros(n), np.zeros(n, dtype=bool))
 
 
+def unpack_arrays(c: CommandArrays, keys: list, max_kick: list[float], kmax: np.ndarray, stacklevel: int = 5) -> tuple:
+    """(motion, kick speed, armed, kick_now) of a ``CommandArrays`` for the robots ``keys`` (by
+    index; ``max_kick``/``kmax``: their profiles' max kick speeds [m/s]), checked, kick speeds
+    clamped with a warning (``stacklevel`` as ``warnings.warn``'s, from here): the same as the
+    ``RobotCommand``s it stands for. New arrays (a packet's arrays become the commands in force)."""
+    n = len(keys)
+    motion = np.asarray(c.motion, dtype=float)
+    speed = np.asarray(c.kick_speed, dtype=float)
+    mode = np.asarray(c.kick_mode)
+    if motion.shape != (n, 3) or speed.shape != (n,) or mode.shape != (n,):
+        raise InputError(f"CommandArrays for {n} robots must have motion ({n}, 3), kick_speed ({n},) and "
+                         f"kick_mode ({n},), got {motion.shape}, {speed.shape}, {mode.shape}")
+    if mode.dtype.kind not in "iu":
+        raise InputError(f"CommandArrays kick_mode must be integer codes {MODE_CODES}, got dtype {mode.dtype}")
+    code, out_motion, out_speed, armed, now, over = unpack_commands(motion, speed, mode.astype(np.int64), kmax)
+    if code:
+        what = {1: f"kick_mode must be integer codes {MODE_CODES} (NONE, IMMEDIATE, ON_CONTACT), got "
+                   f"{mode.tolist()!r}",
+                2: f"motion and kick_speed must be finite, got motion {motion.tolist()!r}, kick_speed "
+                   f"{speed.tolist()!r}",
+                3: f"kick_speed must be >= 0 m/s, got {speed.tolist()!r}"}[code]
+        raise InputError(f"CommandArrays {what}")
+    if over:
+        for i in np.flatnonzero((speed > kmax) & (mode != CODE_NONE)).tolist():
+            warnings.warn(f"kick speed {speed[i]:.2f} m/s for {keys[i][0]} {keys[i][1]} exceeds the profile's "
+                          f"max_kick_speed {max_kick[i]:.2f} m/s; clamped", stacklevel=stacklevel)
+    return out_motion, out_speed, armed, now.tolist()
+
+
 class Radio:
     """The link from the teams to the simulated robots (one per simulator)."""
 
@@ -209,31 +238,7 @@ class Radio:
         return a[:n3].reshape(n, 3), a[n3:n4], a[n4:] != 0.0, kick_now
 
     def _from_arrays(self, c: "CommandArrays") -> tuple:
-        """(motion, kick speed, armed, kick_now) of a ``CommandArrays``, checked; the same as the
-        ``RobotCommand``s it stands for (new arrays: a packet's arrays become the commands in force)."""
-        n = self.n
-        motion = np.asarray(c.motion, dtype=float)
-        speed = np.asarray(c.kick_speed, dtype=float)
-        mode = np.asarray(c.kick_mode)
-        if motion.shape != (n, 3) or speed.shape != (n,) or mode.shape != (n,):
-            raise InputError(f"CommandArrays for {n} robots must have motion ({n}, 3), kick_speed ({n},) and "
-                             f"kick_mode ({n},), got {motion.shape}, {speed.shape}, {mode.shape}")
-        if mode.dtype.kind not in "iu":
-            raise InputError(f"CommandArrays kick_mode must be integer codes {MODE_CODES}, got dtype {mode.dtype}")
-        code, out_motion, out_speed, armed, now, over = unpack_commands(motion, speed, mode.astype(np.int64),
-                                                                        self._kmax)
-        if code:
-            what = {1: f"kick_mode must be integer codes {MODE_CODES} (NONE, IMMEDIATE, ON_CONTACT), got "
-                       f"{mode.tolist()!r}",
-                    2: f"motion and kick_speed must be finite, got motion {motion.tolist()!r}, kick_speed "
-                       f"{speed.tolist()!r}",
-                    3: f"kick_speed must be >= 0 m/s, got {speed.tolist()!r}"}[code]
-            raise InputError(f"CommandArrays {what}")
-        if over:
-            for i in np.flatnonzero((speed > self._kmax) & (mode != CODE_NONE)).tolist():
-                warnings.warn(f"kick speed {speed[i]:.2f} m/s for {self.keys[i][0]} {self.keys[i][1]} exceeds "
-                              f"the profile's max_kick_speed {self.max_kick[i]:.2f} m/s; clamped", stacklevel=4)
-        return out_motion, out_speed, armed, now.tolist()
+        return unpack_arrays(c, self.keys, self.max_kick, self._kmax)
 
     def _queue_packet(self, step: int, motion, speed, armed, kick_now: list[int], rng: np.random.Generator) -> None:
         n = self.n

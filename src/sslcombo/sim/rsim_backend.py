@@ -43,6 +43,7 @@ from ..frames import KickMode, RobotCommand
 from .config import RobotSpec, SimConfig, engine_inputs
 from .health import SimulationError
 from .observation import Observation, RobotFeedback, RobotTruths, SimEvent, TruthState
+from .radio import CODE_IMMEDIATE, CODE_NONE, CODE_ON_CONTACT, MODE_CODE, CommandArrays, unpack_arrays
 from .referee import Referee
 from .rsim_field import BALL_RADIUS, KICKER_HALF_WIDTH, KICKER_OFFSET, ROBOT_RADIUS, map_field
 from .vision import Camera
@@ -51,7 +52,7 @@ RSIM_DT = 0.002  #: [s] default rSim step
 STATE_BALL, STATE_ROBOT = 5, 11  #: rSim's state: ball x, y, z, vx, vy; per robot x, y, dir, vx, vy, w, touch, 4 wheels
 APPROACH_SLACK = 0.05  #: [m/s] ON_CONTACT fires unless the ball already moves away from the plate faster
 MAX_BALL_SPEED = 20.0  #: [m/s] a placed ball faster than this is refused
-_MODE = {KickMode.NONE: 0.0, KickMode.IMMEDIATE: 1.0, KickMode.ON_CONTACT: 2.0}
+_MODE = {k: float(v) for k, v in MODE_CODE.items()}  # the packet's mode column: CommandArrays' codes
 
 
 def _load_robosim():
@@ -363,7 +364,13 @@ class RsimEngine:
 
     def _intake(self, commands) -> np.ndarray:
         """The step's commands as a packet (n, 5): forward, left, angular, mode (0 none, 1 IMMEDIATE,
-        2 ON_CONTACT), kick speed (clamped to the profile's maximum, with a warning)."""
+        2 ON_CONTACT), kick speed (clamped to the profile's maximum, with a warning). ``commands``:
+        ``RobotCommand``s or one ``CommandArrays``, as ``Simulator.step``."""
+        if type(commands) is CommandArrays:
+            motion, speed, armed, now = unpack_arrays(commands, self._keys, self._kick_max.tolist(), self._kick_max, 4)
+            mode = np.where(armed, float(CODE_ON_CONTACT), float(CODE_NONE))
+            mode[now] = CODE_IMMEDIATE
+            return np.column_stack([motion, mode, speed])
         pkt = np.zeros((self.n, 5))
         seen = set()
         for c in commands:
