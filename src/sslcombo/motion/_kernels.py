@@ -301,6 +301,17 @@ def _search(dx, dy, vx, vy, L, tau, lo, hi, s_old, s_cur, sg, it0):
     return t_ev, tx, ty, conv
 
 
+@njit(inline="always", **_OPT)
+def _insert(W, n, x):
+    """Insert ``x`` into the ascending ``W[:n]``; returns n + 1."""
+    j = n
+    while j > 0 and W[j - 1] > x:
+        W[j] = W[j - 1]
+        j -= 1
+    W[j] = x
+    return n + 1
+
+
 @njit(**_OPT)
 def _robust(dx, dy, vx, vy, L, best_tau, best_t, fast_tau, fast_ok):
     """The minimum of max(t_x, t_y) over every piece between the dips' breakpoints (rare path).
@@ -313,9 +324,11 @@ def _robust(dx, dy, vx, vy, L, best_tau, best_t, fast_tau, fast_ok):
     """
     zxm, zxs, bx = _dip(dx, vx, L[0], L[2])
     zym, zys, by = _dip(dy, vy, L[0], L[2])
-    pts = np.empty(6)
-    pts[0] = TAU_MIN
-    pts[1] = TAU_MAX
+    # one scratch array, no sort call (for so few points numpy's sort costs more than the rest):
+    # W[:n] the breakpoints in ascending order, W[6 + e], W[12 + e] t_x, t_y at breakpoint e
+    W = np.empty(18)
+    W[0] = TAU_MIN
+    W[1] = TAU_MAX
     n = 2
     xa = xb = ya = yb = 2.0 * TAU_MAX  # x: falling part [xa, xb], region f >= bx from xa on
     # the kink z* is approached from inside the dip (z* (1 - 1e-12)): just beyond it the axis
@@ -324,21 +337,17 @@ def _robust(dx, dy, vx, vy, L, best_tau, best_t, fast_tau, fast_ok):
     if bx < _INF:
         xa = _tau_x(zxm)
         xb = _tau_x(zxs * (1.0 - 1e-12))
-        pts[n] = xa
-        pts[n + 1] = xb
-        n += 2
+        n = _insert(W, _insert(W, n, xa), xb)
     if by < _INF:  # y: rising part [ya, yb], region f >= by up to yb
         ya = _tau_y(zys * (1.0 - 1e-12))
         yb = _tau_y(zym)
-        pts[n] = ya
-        pts[n + 1] = yb
-        n += 2
-    p = np.sort(pts[:n])
-    txs = np.full(n, np.nan)
-    tys = np.full(n, np.nan)
+        n = _insert(W, _insert(W, n, ya), yb)
+    for e in range(n):
+        W[6 + e] = np.nan
+        W[12 + e] = np.nan
     for i in range(n - 1):
-        a = p[i]
-        b = p[i + 1]
+        a = W[i]
+        b = W[i + 1]
         if not b > a:
             continue
         m = math.sqrt(a * b)
@@ -352,20 +361,20 @@ def _robust(dx, dy, vx, vy, L, best_tau, best_t, fast_tau, fast_ok):
         if dirx != diry and fast_ok and a <= fast_tau <= b:
             continue  # the fast search's crossing is this piece's minimum
         for e in (i, i + 1):
-            if not txs[e] == txs[e]:
-                tx, ty, _, _, _ = _eval(dx, dy, vx, vy, L, p[e])
-                txs[e] = tx
-                tys[e] = ty
+            if not W[6 + e] == W[6 + e]:
+                tx, ty, _, _, _ = _eval(dx, dy, vx, vy, L, W[e])
+                W[6 + e] = tx
+                W[12 + e] = ty
                 if max(tx, ty) < best_t:
                     best_t = max(tx, ty)
-                    best_tau = p[e]
+                    best_tau = W[e]
         if dirx == diry:  # both the same way: the minimum of the piece is at an end
             continue
-        ga = txs[i] - tys[i]
-        gb = txs[i + 1] - tys[i + 1]
+        ga = W[6 + i] - W[12 + i]
+        gb = W[7 + i] - W[13 + i]
         if not (dirx * ga <= 0.0 < dirx * gb):
             continue
-        if max(min(txs[i], txs[i + 1]), min(tys[i], tys[i + 1])) >= best_t:
+        if max(min(W[6 + i], W[7 + i]), min(W[12 + i], W[13 + i])) >= best_t:
             continue  # the crossing cannot beat the best so far
         la = math.log(a)
         lb = math.log(b)
@@ -488,6 +497,15 @@ def _lockstep(IN, ST):
         ST[9 * BLOCK + j] = 1.0 if conv else 0.0
 
 
+@njit(inline="always", **_OPT)
+def _all_done(ST, n):
+    """True when the search of each of the first ``n`` lanes is done."""
+    for j in range(n):
+        if ST[8 * BLOCK + j] == 0.0:
+            return False
+    return True
+
+
 @njit(**_OPT)
 def _block(IN, ST, n, out, o0):
     """Durations [s] of the first ``n`` lanes of a block into ``out[o0:o0 + n]``.
@@ -516,6 +534,8 @@ def _block(IN, ST, n, out, o0):
         ST[8 * BLOCK + j] = 0.0
     for _ in range(N_LOCKSTEP):
         _lockstep(IN, ST)
+        if _all_done(ST, n):
+            break  # a lane that is done stays frozen: more steps would change nothing
     for j in range(n):
         L = (IN[4 * BLOCK + j], IN[5 * BLOCK + j], IN[6 * BLOCK + j], IN[7 * BLOCK + j], IN[8 * BLOCK + j],
              IN[9 * BLOCK + j], IN[10 * BLOCK + j], IN[11 * BLOCK + j])
