@@ -443,10 +443,12 @@ def group_cells(guess, K, X, Y, order, ends, T):
 
 
 @nb.njit(cache=True, error_model="numpy")
-def open_cells(X, Y, px, py, vx, vy, vmax, acc, brake, best, guess, k, slack, cells, T):
+def open_cells(X, Y, px, py, vx, vy, vmax, acc, brake, best, guess, k, slack, cells, T, lims):
     """The points where robot ``k`` (at (px, py) with (vx, vy) and its limits) could still beat or
     tie ``best``, leaving out those where it was the first guess (already merged): their indices
-    in ``cells``, coordinates in ``T`` (N, 2); returns their count.
+    in ``cells``, coordinates in ``T`` (N, 2), and ``best (1 + slack)`` in ``lims`` (above it the
+    robot's time cannot win; ``motion.bangbang.time_to_reach_below`` skips such targets early);
+    returns their count.
 
     A point is closed when the robot's lower bound ``b`` has ``b (1 - slack) > best (1 + slack)``:
     its time there is then strictly above ``best`` even after rounding to float32 (``slack``
@@ -471,6 +473,7 @@ def open_cells(X, Y, px, py, vx, vy, vmax, acc, brake, best, guess, k, slack, ce
         cells[n] = i
         T[n, 0] = X[i]
         T[n, 1] = Y[i]
+        lims[n] = lim
         n += 1
     return n
 

@@ -244,13 +244,14 @@ def _bangbang_map(xs, ys, ours, theirs, dt):
     computed with), a skipped robot is strictly slower, and ties go to the earlier robot of the
     list, so the map is bit for bit the one of evaluating every robot at every cell.
     """
-    from ..motion.bangbang import time_to_reach
+    from ..motion.bangbang import time_to_reach, time_to_reach_below
 
     gx, gy = np.meshgrid(xs, ys)
     X, Y = gx.ravel(), gy.ravel()
     n = X.size
     cells = np.empty(n, dtype=np.int64)
     T = np.empty((n, 2))
+    lims = np.empty(n)
     best = []
     for team in (ours, theirs):
         b = np.full(n, np.inf, dtype=dt)
@@ -269,9 +270,9 @@ def _bangbang_map(xs, ys, ours, theirs, dt):
                     _kernels.merge_cells(t, cells[lo:hi], b, idx, np.int16(i))
             for i, r in enumerate(team):  # the others, where they could still win
                 m = _kernels.open_cells(X, Y, P[i, 0], P[i, 1], V[i, 0], V[i, 1], VM[i], A[i], B[i], b, guess, i,
-                                        BOUND_SLACK, cells, T)
+                                        BOUND_SLACK, cells, T, lims)
                 if m:
-                    t = time_to_reach(r.pos, r.vel, T[:m], r.vmax, r.acc, r.brake).astype(dt)
+                    t = time_to_reach_below(r.pos, r.vel, T[:m], lims[:m], r.vmax, r.acc, r.brake, BOUND_SLACK).astype(dt)
                     _kernels.merge_cells(t, cells[:m], b, idx, np.int16(i))
         best.append((b, idx))
     return _finish(best, (ys.size, xs.size), dt)

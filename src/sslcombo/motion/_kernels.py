@@ -473,7 +473,7 @@ def plan_2d(dx, dy, vx, vy, vmax, acc, brake):
 # constant offsets, a constant trip count): that is what lets LLVM prove the lanes independent
 # and vectorise the lockstep loop (with one array per quantity it gives up on the alias checks).
 _IN_ROWS = 12  # dx, dy, vx, vy, then the 8 constants of _lims
-_ST_ROWS = 10  # tau, lo, hi, s_old, s_cur, tau evaluated, t_x, t_y, done, converged
+_ST_ROWS = 11  # tau, lo, hi, s_old, s_cur, tau evaluated, t_x, t_y, done, converged, above the limit
 
 
 @njit(**_OPT)
@@ -506,8 +506,36 @@ def _all_done(ST, n):
     return True
 
 
+@njit(inline="always", **_OPT)
+def _lower(dx, dy, vx, vy, L, tx, ty):
+    """A lower bound of the duration [s] from the axes' times t_x, t_y at any one split.
+
+    For splits giving x a smaller share than that one, t_x is at least min(t_x, 2 d_x / u_x of a
+    dip) (an axis' time only falls inside its dip, down to 2 d / u at its end; see the module
+    docstring); for the others, t_y likewise. So every split's max(t_x, t_y) is at least the
+    smaller of the two.
+    """
+    bx = _dip(dx, vx, L[0], L[2])[2]
+    by = _dip(dy, vy, L[0], L[2])[2]
+    return min(min(tx, bx), min(ty, by))
+
+
+@njit(inline="always", **_OPT)
+def _prune(IN, ST, n, o0, lim, slack):
+    """Mark (done, above the limit) the lanes whose lower bound ``_lower`` has lb (1 - slack) > lim."""
+    for j in range(n):
+        if ST[10 * BLOCK + j] == 0.0:
+            L = (IN[4 * BLOCK + j], IN[5 * BLOCK + j], IN[6 * BLOCK + j], IN[7 * BLOCK + j], IN[8 * BLOCK + j],
+                 IN[9 * BLOCK + j], IN[10 * BLOCK + j], IN[11 * BLOCK + j])
+            lb = _lower(IN[j], IN[BLOCK + j], IN[2 * BLOCK + j], IN[3 * BLOCK + j], L, ST[6 * BLOCK + j],
+                        ST[7 * BLOCK + j])
+            if lb * (1.0 - slack) > lim[o0 + j]:
+                ST[8 * BLOCK + j] = 1.0
+                ST[10 * BLOCK + j] = 1.0
+
+
 @njit(**_OPT)
-def _block(IN, ST, n, out, o0):
+def _block(IN, ST, n, out, o0, lim, slack):
     """Durations [s] of the first ``n`` lanes of a block into ``out[o0:o0 + n]``.
 
     ``IN`` holds every lane's inputs (lanes from ``n`` on: any valid padding). ``N_LOCKSTEP``
@@ -515,6 +543,10 @@ def _block(IN, ST, n, out, o0):
     the scalar code alone). The result is
     ``_time_at(..., _sync_tau(...))`` of each target, bit for bit: a search that is done is
     frozen, so its last evaluation is the one the scalar search stopped at.
+
+    With limits (``lim`` aligned with ``out``; none when empty), a lane whose ``_lower`` bound
+    after the first and after the last lockstep step has lb (1 - slack) > lim gets +inf instead:
+    it stops there (frozen as done), and skips the scalar finish.
     """
     if n < SCALAR_BELOW:
         for j in range(n):
@@ -532,11 +564,18 @@ def _block(IN, ST, n, out, o0):
         ST[3 * BLOCK + j] = _INF
         ST[4 * BLOCK + j] = _INF
         ST[8 * BLOCK + j] = 0.0
-    for _ in range(N_LOCKSTEP):
+        ST[10 * BLOCK + j] = 0.0
+    bounded = lim.size > 0
+    for it in range(N_LOCKSTEP):
         _lockstep(IN, ST)
+        if bounded and (it == 0 or it == N_LOCKSTEP - 1):
+            _prune(IN, ST, n, o0, lim, slack)
         if _all_done(ST, n):
             break  # a lane that is done stays frozen: more steps would change nothing
     for j in range(n):
+        if ST[10 * BLOCK + j] != 0.0:
+            out[o0 + j] = _INF
+            continue
         L = (IN[4 * BLOCK + j], IN[5 * BLOCK + j], IN[6 * BLOCK + j], IN[7 * BLOCK + j], IN[8 * BLOCK + j],
              IN[9 * BLOCK + j], IN[10 * BLOCK + j], IN[11 * BLOCK + j])
         dx, dy, vx, vy = IN[j], IN[BLOCK + j], IN[2 * BLOCK + j], IN[3 * BLOCK + j]
@@ -552,8 +591,8 @@ def _block(IN, ST, n, out, o0):
 
 
 @njit(**_OPT)
-def _robot_row(px, py, vx, vy, L, T, out, IN, ST):
-    """Durations [s] out (N,) of one robot (limits ``L``) to the targets T (N, 2)."""
+def _robot_row(px, py, vx, vy, L, T, out, IN, ST, lim, slack):
+    """Durations [s] out (N,) of one robot (limits ``L``) to the targets T (N, 2) (``lim``: see ``_block``)."""
     n_t = T.shape[0]
     for j in range(BLOCK):
         IN[2 * BLOCK + j] = vx
@@ -565,13 +604,23 @@ def _robot_row(px, py, vx, vy, L, T, out, IN, ST):
         for j in range(BLOCK):
             IN[j] = T[i0 + j, 0] - px if j < n else 1.0
             IN[BLOCK + j] = T[i0 + j, 1] - py if j < n else 1.0
-        _block(IN, ST, n, out, i0)
+        _block(IN, ST, n, out, i0, lim, slack)
 
 
 @njit(**_OPT)
 def times_robot(px, py, vx, vy, vmax, acc, brake, T, out):
     """Durations [s] out (N,) of one robot (position, velocity, limits: scalars) to targets T (N, 2)."""
-    _robot_row(px, py, vx, vy, _lims(vmax, acc, brake), T, out, np.empty(_IN_ROWS * BLOCK), np.empty(_ST_ROWS * BLOCK))
+    _robot_row(px, py, vx, vy, _lims(vmax, acc, brake), T, out, np.empty(_IN_ROWS * BLOCK), np.empty(_ST_ROWS * BLOCK),
+               np.empty(0), 0.0)
+
+
+@njit(**_OPT)
+def times_robot_below(px, py, vx, vy, vmax, acc, brake, T, lim, slack, out):
+    """``times_robot``, except that out[i] = +inf where a lower bound of the duration, shrunk by
+    (1 - slack), is above lim[i] (N,): the target then takes longer than lim[i], provided
+    ``slack`` covers the bound's rounding. Elsewhere the duration, bit for bit."""
+    _robot_row(px, py, vx, vy, _lims(vmax, acc, brake), T, out, np.empty(_IN_ROWS * BLOCK), np.empty(_ST_ROWS * BLOCK),
+               lim, slack)
 
 
 @njit(**_OPT)
@@ -579,8 +628,9 @@ def times_outer(P, V, VM, AC, BR, T, out):
     """Durations [s] out (K, N): robot k (P, V (K, 2); limits (K,)) to target T[i] (T (N, 2))."""
     IN = np.empty(_IN_ROWS * BLOCK)
     ST = np.empty(_ST_ROWS * BLOCK)
+    no_lim = np.empty(0)
     for k in range(P.shape[0]):
-        _robot_row(P[k, 0], P[k, 1], V[k, 0], V[k, 1], _lims(VM[k], AC[k], BR[k]), T, out[k], IN, ST)
+        _robot_row(P[k, 0], P[k, 1], V[k, 0], V[k, 1], _lims(VM[k], AC[k], BR[k]), T, out[k], IN, ST, no_lim, 0.0)
 
 
 @njit(**_OPT)
@@ -589,6 +639,7 @@ def times_flat(dx, dy, vx, vy, vmax, acc, brake, out):
     n_t = out.size
     IN = np.empty(_IN_ROWS * BLOCK)
     ST = np.empty(_ST_ROWS * BLOCK)
+    no_lim = np.empty(0)
     for i0 in range(0, n_t, BLOCK):
         n = min(BLOCK, n_t - i0)
         for j in range(BLOCK):
@@ -600,7 +651,7 @@ def times_flat(dx, dy, vx, vy, vmax, acc, brake, out):
             L = _lims(vmax[i], acc[i], brake[i])
             for m in range(8):
                 IN[(4 + m) * BLOCK + j] = L[m]
-        _block(IN, ST, n, out, i0)
+        _block(IN, ST, n, out, i0, no_lim, 0.0)
 
 
 @njit(**_OPT)

@@ -141,6 +141,33 @@ def time_to_reach(p0, v0, targets, vmax, acc, brake) -> np.ndarray:
     return out.reshape(shape)
 
 
+def time_to_reach_below(p0, v0, targets, limits, vmax: float, acc: float, brake: float, slack: float = 1e-6) -> np.ndarray:
+    """``time_to_reach`` of one robot, skipping the targets it provably reaches later than ``limits``.
+
+    ``p0``, ``v0`` (2,); ``targets`` (N, 2); ``limits`` [s] (N,) (``inf`` for none). out[i] is
+    ``time_to_reach(...)[i]`` bit for bit, or ``inf`` where a lower bound of that time, taken
+    from the search's first and last lockstep splits and shrunk by ``1 - slack`` (which must
+    cover the bound's rounding, ~1e-8 relative at worst), is above limits[i]: a caller that only
+    wants times not above its limits (a branch-and-bound) skips most of the search there.
+    """
+    vmax, acc, brake = (float(x) for x in _limits(vmax, acc, brake))
+    p0 = _vec2("time_to_reach_below p0", p0)
+    v0 = _vec2("time_to_reach_below v0", v0)
+    T = np.ascontiguousarray(_vec2("time_to_reach_below targets", targets).reshape(-1, 2))
+    if p0.shape != (2,) or v0.shape != (2,):
+        raise InputError(f"time_to_reach_below takes one robot, (2,) p0 and v0, got {p0.shape}, {v0.shape}")
+    lim = np.ascontiguousarray(limits, dtype=float).reshape(-1)
+    if lim.size != T.shape[0] or np.isnan(lim).any():
+        raise InputError(f"time_to_reach_below limits must be {T.shape[0]} numbers (not NaN), got shape {np.shape(limits)}")
+    slack = _scalar("time_to_reach_below slack", slack)
+    if not 0.0 <= slack < 1.0:
+        raise InputError(f"time_to_reach_below slack must be in [0, 1), got {slack!r}")
+    out = np.empty(T.shape[0])
+    _kernels.times_robot_below(float(p0[0]), float(p0[1]), float(v0[0]), float(v0[1]), vmax, acc, brake, T, lim, slack,
+                               out)
+    return out
+
+
 def _pvt(p0, v0, p1):
     p0 = _vec2("p0", p0)
     v0 = _vec2("v0", v0)
