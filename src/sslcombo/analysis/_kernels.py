@@ -305,20 +305,21 @@ def ball_time(v, sw, acc_slide, acc_roll, d):
 
 @nb.njit(cache=True, error_model="numpy")
 def sym_time(d, u, vcap, a):
-    """Time-optimal 1D motion over d >= 0 from speed u (towards the target) to rest, |acc| <= a, |v| <= vcap."""
-    if u < 0.0 or u * u > 2.0 * a * d:  # moving away or too fast: stop first, then from rest
-        t0 = abs(u) / a
-        r = abs(d - u * abs(u) / (2.0 * a))
-        vp = math.sqrt(a * r)
-        if vp <= vcap:
-            return t0 + 2.0 * vp / a
-        return t0 + 2.0 * vcap / a + (r - vcap * vcap / a) / vcap
+    """Time-optimal 1D motion over d >= 0 from speed u (towards the target) to rest, |acc| <= a, |v| <= vcap.
+
+    Both cases are computed and one is selected (no branches), so that loops over points vectorise.
+    """
+    au = abs(u)
+    stop = (u < 0.0) | (u * u > 2.0 * a * d)  # moving away or too fast: stop first, then from rest
+    t0 = au / a
+    r = abs(d - u * au / (2.0 * a))
+    vs = math.sqrt(a * r)
+    ts = t0 + 2.0 * vs / a if vs <= vcap else t0 + 2.0 * vcap / a + (r - vcap * vcap / a) / vcap
     vp = math.sqrt(a * d + 0.5 * u * u)
-    if vp <= vcap:
-        return (2.0 * vp - u) / a
     t1 = (vcap - u) / a
     t3 = vcap / a
-    return t1 + t3 + max(d - 0.5 * (vcap + u) * t1 - 0.5 * vcap * t3, 0.0) / vcap
+    td = (2.0 * vp - u) / a if vp <= vcap else t1 + t3 + max(d - 0.5 * (vcap + u) * t1 - 0.5 * vcap * t3, 0.0) / vcap
+    return ts if stop else td
 
 
 @nb.njit(cache=True, error_model="numpy")
@@ -359,18 +360,11 @@ def bangbang_bounds(X, Y, P, V, A, B, VM, reach, reaction, tb, lbm, shx, shy, ne
 def _bb_lower(dx, dy, vx, vy, vcap, a):
     """Lower bound of a ``bang-bang`` time over (dx, dy) from velocity (vx, vy), to rest (see ``bangbang_lower``)."""
     L = math.sqrt(dx * dx + dy * dy)
-    if L <= 0.0:
-        return 0.0
-    u = (vx * dx + vy * dy) / L
-    w = abs(vx * dy - vy * dx) / L
-    return max(sym_time(L, u, vcap, a), (1.0 + math.sqrt(2.0)) * w / a)
-
-
-@nb.njit(cache=True, error_model="numpy", inline="always")
-def _bb_reach(t, s0, vcap, a):
-    """[m] No farther than this can a robot at speed ``s0`` get in time ``t`` with |acc| <= a and speed
-    <= vcap: a point beyond it has ``_bb_lower`` > t (no sqrt: compare squared distances)."""
-    return min(vcap * t, s0 * t + 0.5 * a * t * t)
+    iL = 1.0 / L if L > 0.0 else 0.0
+    u = (vx * dx + vy * dy) * iL
+    w = abs(vx * dy - vy * dx) * iL
+    b = max(sym_time(L, u, vcap, a), (1.0 + math.sqrt(2.0)) * w / a)
+    return b if L > 0.0 else 0.0
 
 
 @nb.njit(cache=True, error_model="numpy")
@@ -385,41 +379,31 @@ def bangbang_lower(X, Y, P, V, A, B, VM, lb):
     """
     for k in range(A.size):
         a = max(A[k], B[k])
-        vcap = math.sqrt(V[k, 0] * V[k, 0] + V[k, 1] * V[k, 1] + VM[k] * VM[k])
-        for i in range(X.size):
-            lb[k, i] = _bb_lower(X[i] - P[k, 0], Y[i] - P[k, 1], V[k, 0], V[k, 1], vcap, a)
+        px, py, vx, vy = P[k, 0], P[k, 1], V[k, 0], V[k, 1]
+        vcap = math.sqrt(vx * vx + vy * vy + VM[k] * VM[k])
+        _bb_lower_row(X, Y, px, py, vx, vy, vcap, a, lb[k])
 
 
 @nb.njit(cache=True, error_model="numpy")
-def bangbang_guess(X, Y, P, V, A, B, VM, guess):
-    """Per point, the robot with the smallest ``bangbang_lower`` bound (a heuristic first choice of
-    the branch-and-bound: exactness never depends on it). The previous point's choice is tried
-    first (neighbouring cells mostly share it); ``_bb_reach`` then skips most other robots
-    without computing their bound."""
-    K = A.size
-    acc = np.empty(K)
-    vcap = np.empty(K)
-    s0 = np.empty(K)
-    for k in range(K):
-        acc[k] = max(A[k], B[k])
-        s0[k] = math.sqrt(V[k, 0] * V[k, 0] + V[k, 1] * V[k, 1])
-        vcap[k] = math.sqrt(s0[k] * s0[k] + VM[k] * VM[k])
-    g = 0
+def _bb_lower_row(X, Y, px, py, vx, vy, vcap, a, out):
     for i in range(X.size):
-        low = _bb_lower(X[i] - P[g, 0], Y[i] - P[g, 1], V[g, 0], V[g, 1], vcap[g], acc[g])
-        first = g
-        for k in range(K):
-            if k == first:
-                continue
-            dx = X[i] - P[k, 0]
-            dy = Y[i] - P[k, 1]
-            reach = _bb_reach(low, s0[k], vcap[k], acc[k])
-            if dx * dx + dy * dy < reach * reach:
-                b = _bb_lower(dx, dy, V[k, 0], V[k, 1], vcap[k], acc[k])
-                if b < low:
-                    low = b
-                    g = k
-        guess[i] = g
+        out[i] = _bb_lower(X[i] - px, Y[i] - py, vx, vy, vcap, a)
+
+
+@nb.njit(cache=True, error_model="numpy")
+def bangbang_guess(X, Y, P, V, A, B, VM, lb, guess):
+    """``bangbang_lower`` into ``lb`` (K, N), and per point the robot with the smallest bound (the
+    first of them on a tie): the branch-and-bound's first choice, a heuristic (exactness never
+    depends on it). Written as selects over whole rows, so that the loops vectorise."""
+    bangbang_lower(X, Y, P, V, A, B, VM, lb)
+    low = lb[0].copy()
+    for i in range(X.size):
+        guess[i] = 0
+    for k in range(1, A.size):
+        for i in range(X.size):
+            better = lb[k, i] < low[i]
+            low[i] = lb[k, i] if better else low[i]
+            guess[i] = k if better else guess[i]
 
 
 @nb.njit(cache=True, error_model="numpy")
@@ -443,32 +427,22 @@ def group_cells(guess, K, X, Y, order, ends, T):
 
 
 @nb.njit(cache=True, error_model="numpy")
-def open_cells(X, Y, px, py, vx, vy, vmax, acc, brake, best, guess, k, slack, cells, T, lims):
-    """The points where robot ``k`` (at (px, py) with (vx, vy) and its limits) could still beat or
-    tie ``best``, leaving out those where it was the first guess (already merged): their indices
-    in ``cells``, coordinates in ``T`` (N, 2), and ``best (1 + slack)`` in ``lims`` (above it the
-    robot's time cannot win; ``motion.bangbang.time_to_reach_below`` skips such targets early);
-    returns their count.
+def open_cells(X, Y, lb, best, guess, k, slack, cells, T, lims):
+    """The points where robot ``k``, with its lower bounds ``lb`` (N,) (``bangbang_lower``), could
+    still beat or tie ``best``, leaving out those where it was the first guess (already merged):
+    their indices in ``cells``, coordinates in ``T`` (N, 2), and ``best (1 + slack)`` in ``lims``
+    (above it the robot's time cannot win; ``motion.bangbang.time_to_reach_below`` skips such
+    targets early); returns their count.
 
-    A point is closed when the robot's lower bound ``b`` has ``b (1 - slack) > best (1 + slack)``:
-    its time there is then strictly above ``best`` even after rounding to float32 (``slack``
-    covers that and the bound's own rounding), so skipping it changes neither time nor winner.
+    A point is closed when ``lb (1 - slack) > best (1 + slack)``: the robot's time there is then
+    strictly above ``best`` even after rounding to float32 (``slack`` covers that and the
+    bound's own rounding), so skipping it changes neither time nor winner.
     """
-    a = max(acc, brake)
-    s0 = math.sqrt(vx * vx + vy * vy)
-    vcap = math.sqrt(s0 * s0 + vmax * vmax)
     shrink = 1.0 - slack
     n = 0
     for i in range(best.size):
-        if guess[i] == k:
-            continue
         lim = best[i] * (1.0 + slack)
-        dx = X[i] - px
-        dy = Y[i] - py
-        reach = _bb_reach(lim / shrink, s0, vcap, a)
-        if dx * dx + dy * dy > reach * reach * (1.0 + slack):
-            continue
-        if _bb_lower(dx, dy, vx, vy, vcap, a) * shrink > lim:
+        if guess[i] == k or lb[i] * shrink > lim:
             continue
         cells[n] = i
         T[n, 0] = X[i]

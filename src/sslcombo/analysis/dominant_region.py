@@ -39,6 +39,8 @@ from .arrival import RobotMotion, arrival_times, check_model
 
 #: relative slack of the bang-bang branch-and-bound's skip test (float32 rounding and the bound's own)
 BOUND_SLACK = 1e-6
+#: cells per chunk of the bang-bang branch-and-bound
+BANGBANG_CHUNK = 1 << 16
 #: extra float64 arrays per cell the numpy backend keeps alive at its peak (for the memory check)
 _NUMPY_TEMPS = 16
 
@@ -239,43 +241,53 @@ def _bangbang_map(xs, ys, ours, theirs, dt):
 
     Per team, every robot gets a cheap lower bound of its time at every cell
     (``_kernels.bangbang_lower``); each cell first takes the exact time of the robot with the
-    smallest bound, then every other robot whose bound could still beat (or tie) the best so far.
+    smallest bound, then every other robot whose bound could still beat (or tie) the best so far
+    (``time_to_reach_below``, which also stops a target's search once its own bound is above).
     Times are exact (``time_to_reach`` gives each target the same bits whichever others it is
     computed with), a skipped robot is strictly slower, and ties go to the earlier robot of the
-    list, so the map is bit for bit the one of evaluating every robot at every cell.
+    list, so the map is bit for bit the one of evaluating every robot at every cell. The cells
+    are done in chunks of ``BANGBANG_CHUNK`` (the bounds of a chunk stay in cache).
     """
-    from ..motion.bangbang import time_to_reach, time_to_reach_below
-
     gx, gy = np.meshgrid(xs, ys)
     X, Y = gx.ravel(), gy.ravel()
     n = X.size
-    cells = np.empty(n, dtype=np.int64)
-    T = np.empty((n, 2))
-    lims = np.empty(n)
     best = []
     for team in (ours, theirs):
         b = np.full(n, np.inf, dtype=dt)
         idx = np.full(n, -1, dtype=np.int16)
         if team:
-            k = len(team)
-            P, V, A, B, VM = robot_arrays(team, np.float64, "bang-bang")
-            guess = np.empty(n, dtype=np.int64)
-            _kernels.bangbang_guess(X, Y, P, V, A, B, VM, guess)
-            ends = np.empty(k, dtype=np.int64)
-            _kernels.group_cells(guess, k, X, Y, cells, ends, T)
-            for i, r in enumerate(team):  # each cell's most promising robot
-                lo, hi = (ends[i - 1] if i else 0), ends[i]
-                if hi > lo:
-                    t = time_to_reach(r.pos, r.vel, T[lo:hi], r.vmax, r.acc, r.brake).astype(dt)
-                    _kernels.merge_cells(t, cells[lo:hi], b, idx, np.int16(i))
-            for i, r in enumerate(team):  # the others, where they could still win
-                m = _kernels.open_cells(X, Y, P[i, 0], P[i, 1], V[i, 0], V[i, 1], VM[i], A[i], B[i], b, guess, i,
-                                        BOUND_SLACK, cells, T, lims)
-                if m:
-                    t = time_to_reach_below(r.pos, r.vel, T[:m], lims[:m], r.vmax, r.acc, r.brake, BOUND_SLACK).astype(dt)
-                    _kernels.merge_cells(t, cells[:m], b, idx, np.int16(i))
+            arrays = robot_arrays(team, np.float64, "bang-bang")
+            for c0 in range(0, n, BANGBANG_CHUNK):
+                c1 = min(n, c0 + BANGBANG_CHUNK)
+                _bangbang_team(team, arrays, X[c0:c1], Y[c0:c1], b[c0:c1], idx[c0:c1], dt)
         best.append((b, idx))
     return _finish(best, (ys.size, xs.size), dt)
+
+
+def _bangbang_team(team, arrays, X, Y, b, idx, dt):
+    """One team's minimum ``b`` and its robot ``idx`` over the points (X, Y), in place (see ``_bangbang_map``)."""
+    from ..motion.bangbang import time_to_reach, time_to_reach_below
+
+    P, V, A, B, VM = arrays
+    n, k = X.size, len(team)
+    lb = np.empty((k, n))
+    guess = np.empty(n, dtype=np.int64)
+    _kernels.bangbang_guess(X, Y, P, V, A, B, VM, lb, guess)
+    cells = np.empty(n, dtype=np.int64)
+    T = np.empty((n, 2))
+    lims = np.empty(n)
+    ends = np.empty(k, dtype=np.int64)
+    _kernels.group_cells(guess, k, X, Y, cells, ends, T)
+    for i, r in enumerate(team):  # each cell's most promising robot
+        lo, hi = (ends[i - 1] if i else 0), ends[i]
+        if hi > lo:
+            t = time_to_reach(r.pos, r.vel, T[lo:hi], r.vmax, r.acc, r.brake).astype(dt)
+            _kernels.merge_cells(t, cells[lo:hi], b, idx, np.int16(i))
+    for i, r in enumerate(team):  # the others, where they could still win
+        m = _kernels.open_cells(X, Y, lb[i], b, guess, i, BOUND_SLACK, cells, T, lims)
+        if m:
+            t = time_to_reach_below(r.pos, r.vel, T[:m], lims[:m], r.vmax, r.acc, r.brake, BOUND_SLACK).astype(dt)
+            _kernels.merge_cells(t, cells[:m], b, idx, np.int16(i))
 
 
 def _finish(best, shape, dt):
