@@ -357,13 +357,27 @@ def bangbang_bounds(X, Y, P, V, A, B, VM, reach, reaction, tb, lbm, shx, shy, ne
 
 
 @nb.njit(cache=True, error_model="numpy", inline="always")
-def _bb_lower(dx, dy, vx, vy, vcap, a):
-    """Lower bound of a ``bang-bang`` time over (dx, dy) from velocity (vx, vy), to rest (see ``bangbang_lower``)."""
+def _bb_lower(dx, dy, vx, vy, vcap, ia, iv):
+    """Lower bound of a ``bang-bang`` time over (dx, dy) from velocity (vx, vy), to rest (see ``bangbang_lower``).
+
+    ``sym_time`` along the line with the reciprocals ``ia`` = 1/a and ``iv`` = 1/vcap multiplied
+    in (divisions cost most of a vectorised loop; the last bits do not matter in a bound whose
+    users allow a relative slack), and (1 + sqrt 2) |w| / a across it.
+    """
     L = math.sqrt(dx * dx + dy * dy)
     iL = 1.0 / L if L > 0.0 else 0.0
     u = (vx * dx + vy * dy) * iL
     w = abs(vx * dy - vy * dx) * iL
-    b = max(sym_time(L, u, vcap, a), (1.0 + math.sqrt(2.0)) * w / a)
+    au = abs(u)
+    stop = (u < 0.0) | (u * u * ia > 2.0 * L)  # moving away or too fast: stop first, then from rest
+    r = abs(L - 0.5 * u * au * ia)
+    vs = math.sqrt(r * ia)  # the peak speed from rest over r, divided by a
+    ts = au * ia + (2.0 * vs if vs * iv <= ia else 2.0 * vcap * ia + (r * iv - vcap * ia))
+    vp = math.sqrt(L * ia + 0.5 * u * u * ia * ia)  # / a
+    t1 = (vcap - u) * ia
+    t3 = vcap * ia
+    td = 2.0 * vp - u * ia if vp * iv <= ia else t1 + t3 + max(L - 0.5 * (vcap + u) * t1 - 0.5 * vcap * t3, 0.0) * iv
+    b = max(ts if stop else td, (1.0 + math.sqrt(2.0)) * w * ia)
     return b if L > 0.0 else 0.0
 
 
@@ -381,13 +395,13 @@ def bangbang_lower(X, Y, P, V, A, B, VM, lb):
         a = max(A[k], B[k])
         px, py, vx, vy = P[k, 0], P[k, 1], V[k, 0], V[k, 1]
         vcap = math.sqrt(vx * vx + vy * vy + VM[k] * VM[k])
-        _bb_lower_row(X, Y, px, py, vx, vy, vcap, a, lb[k])
+        _bb_lower_row(X, Y, px, py, vx, vy, vcap, 1.0 / a, 1.0 / vcap, lb[k])
 
 
 @nb.njit(cache=True, error_model="numpy")
-def _bb_lower_row(X, Y, px, py, vx, vy, vcap, a, out):
+def _bb_lower_row(X, Y, px, py, vx, vy, vcap, ia, iv, out):
     for i in range(X.size):
-        out[i] = _bb_lower(X[i] - px, Y[i] - py, vx, vy, vcap, a)
+        out[i] = _bb_lower(X[i] - px, Y[i] - py, vx, vy, vcap, ia, iv)
 
 
 @nb.njit(cache=True, error_model="numpy")

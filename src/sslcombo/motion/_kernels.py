@@ -545,8 +545,8 @@ def _block(IN, ST, n, out, o0, lim, slack):
     frozen, so its last evaluation is the one the scalar search stopped at.
 
     With limits (``lim`` aligned with ``out``; none when empty), a lane whose ``_lower`` bound
-    after the first and after the last lockstep step has lb (1 - slack) > lim gets +inf instead:
-    it stops there (frozen as done), and skips the scalar finish.
+    after a lockstep step has lb (1 - slack) > lim gets +inf instead: it stops there (frozen as
+    done), and skips the scalar finish.
     """
     if n < SCALAR_BELOW:
         for j in range(n):
@@ -568,7 +568,7 @@ def _block(IN, ST, n, out, o0, lim, slack):
     bounded = lim.size > 0
     for it in range(N_LOCKSTEP):
         _lockstep(IN, ST)
-        if bounded and (it == 0 or it == N_LOCKSTEP - 1):
+        if bounded:
             _prune(IN, ST, n, o0, lim, slack)
         if _all_done(ST, n):
             break  # a lane that is done stays frozen: more steps would change nothing

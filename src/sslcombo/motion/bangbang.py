@@ -146,7 +146,7 @@ def time_to_reach_below(p0, v0, targets, limits, vmax: float, acc: float, brake:
 
     ``p0``, ``v0`` (2,); ``targets`` (N, 2); ``limits`` [s] (N,) (``inf`` for none). out[i] is
     ``time_to_reach(...)[i]`` bit for bit, or ``inf`` where a lower bound of that time, taken
-    from the search's first and last lockstep splits and shrunk by ``1 - slack`` (which must
+    from any split the search's lockstep part evaluates and shrunk by ``1 - slack`` (which must
     cover the bound's rounding, ~1e-8 relative at worst), is above limits[i]: a caller that only
     wants times not above its limits (a branch-and-bound) skips most of the search there.
     """
