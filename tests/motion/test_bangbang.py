@@ -8,7 +8,8 @@ from hypothesis import given, settings, strategies as st
 
 from sslcombo.errors import InputError
 from sslcombo.motion.bangbang import (
-    Trajectory1D, Trajectory2D, sample_positions, state_after, time_1d, time_to_reach, vmax_for_duration,
+    Trajectory1D, Trajectory2D, sample_positions, state_after, time_1d, time_to_reach, time_to_reach_below,
+    vmax_for_duration,
 )
 
 
@@ -63,6 +64,34 @@ def test_time_to_reach_broadcasts_over_robots():
         for j in range(3):
             tr = Trajectory2D.plan(p0[i, 0], v0[i, 0], targets[j], 2.0, 3.0, 5.0)
             assert t[i, j] == tr.duration
+
+
+@pytest.mark.parametrize("speed_sd,random_limits", [(0.0, False), (1.0, False), (3.0, True), (1.5, True)])
+def test_time_to_reach_below_is_exact_or_provably_above_its_limit(speed_sd, random_limits):
+    """Bit for bit time_to_reach, or inf only where the time is above the limit; and it prunes."""
+    rng = np.random.default_rng(int(10 * speed_sd) + random_limits)
+    for _ in range(4):
+        p0, v0 = rng.uniform(-3, 3, 2), rng.normal(0.0, speed_sd, 2)
+        lim = tuple(rng.uniform([1, 1, 1], [4, 6, 3])) if random_limits else (3.0, 3.0, 5.0)
+        targets = np.concatenate([rng.uniform(-6, 6, (1500, 2)), p0 + rng.normal(0, 0.02, (20, 2)), p0[None]])
+        t = time_to_reach(p0, v0, targets, *lim)
+        limits = t * rng.uniform(0.3, 1.7, t.size)
+        limits[::7] = t[::7]  # a limit equal to the time: never skipped
+        limits[::11] = np.inf
+        got = time_to_reach_below(p0, v0, targets, limits, *lim)
+        kept = np.isfinite(got)
+        assert np.array_equal(got[kept].view(np.int64), t[kept].view(np.int64))
+        assert (t[~kept] > limits[~kept]).all() and kept[t <= limits].all()
+        assert (~kept[limits < 0.8 * t]).mean() > 0.5  # the bound is tight enough to skip most of them
+
+
+def test_time_to_reach_below_rejects_bad_limits():
+    with pytest.raises(InputError, match="limits"):
+        time_to_reach_below(np.zeros(2), np.zeros(2), np.ones((3, 2)), np.ones(2), 2.0, 3.0, 5.0)
+    with pytest.raises(InputError, match="limits"):
+        time_to_reach_below(np.zeros(2), np.zeros(2), np.ones((1, 2)), [np.nan], 2.0, 3.0, 5.0)
+    with pytest.raises(InputError, match="slack"):
+        time_to_reach_below(np.zeros(2), np.zeros(2), np.ones((1, 2)), [1.0], 2.0, 3.0, 5.0, slack=1.0)
 
 
 @pytest.mark.parametrize("bad", [dict(vmax=0.0), dict(acc=-1.0), dict(brake=float("nan"))])
