@@ -36,7 +36,10 @@ and ``z_y = z_x / tau``, without transcendental functions. The duration is
 
 **Many targets.** ``times_outer`` (robots x targets) and ``times_flat`` (element-wise) run the
 first ``N_LOCKSTEP`` Newton steps for a block of targets in lockstep -- a branch-free loop over
-the block that LLVM vectorises -- then finish each target with the scalar code. A target's
+the block that LLVM vectorises, left early once every target of the block is done -- then
+finish each target with the scalar code. ``times_robot_below`` also takes a limit per target and
+gives up on a target (+inf) once ``_lower``, a bound from the axes' times at any evaluated split,
+puts it above its limit. A target's
 state freezes once it has converged, and no operation here is contracted or reordered (no
 fast-math), so a target's result is bit for bit the one of the scalar ``_sync_tau`` used by
 ``Trajectory2D.plan``.
