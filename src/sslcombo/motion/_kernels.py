@@ -36,7 +36,10 @@ and ``z_y = z_x / tau``, without transcendental functions. The duration is
 
 **Many targets.** ``times_outer`` (robots x targets) and ``times_flat`` (element-wise) run the
 first ``N_LOCKSTEP`` Newton steps for a block of targets in lockstep -- a branch-free loop over
-the block that LLVM vectorises -- then finish each target with the scalar code. A target's
+the block that LLVM vectorises, left early once every target of the block is done -- then
+finish each target with the scalar code. ``times_robot_below`` also takes a limit per target and
+gives up on a target (+inf) once ``_lower``, a bound from the axes' times at any evaluated split,
+puts it above its limit. A target's
 state freezes once it has converged, and no operation here is contracted or reordered (no
 fast-math), so a target's result is bit for bit the one of the scalar ``_sync_tau`` used by
 ``Trajectory2D.plan``.
@@ -301,6 +304,17 @@ def _search(dx, dy, vx, vy, L, tau, lo, hi, s_old, s_cur, sg, it0):
     return t_ev, tx, ty, conv
 
 
+@njit(inline="always", **_OPT)
+def _insert(W, n, x):
+    """Insert ``x`` into the ascending ``W[:n]``; returns n + 1."""
+    j = n
+    while j > 0 and W[j - 1] > x:
+        W[j] = W[j - 1]
+        j -= 1
+    W[j] = x
+    return n + 1
+
+
 @njit(**_OPT)
 def _robust(dx, dy, vx, vy, L, best_tau, best_t, fast_tau, fast_ok):
     """The minimum of max(t_x, t_y) over every piece between the dips' breakpoints (rare path).
@@ -313,9 +327,11 @@ def _robust(dx, dy, vx, vy, L, best_tau, best_t, fast_tau, fast_ok):
     """
     zxm, zxs, bx = _dip(dx, vx, L[0], L[2])
     zym, zys, by = _dip(dy, vy, L[0], L[2])
-    pts = np.empty(6)
-    pts[0] = TAU_MIN
-    pts[1] = TAU_MAX
+    # one scratch array, no sort call (for so few points numpy's sort costs more than the rest):
+    # W[:n] the breakpoints in ascending order, W[6 + e], W[12 + e] t_x, t_y at breakpoint e
+    W = np.empty(18)
+    W[0] = TAU_MIN
+    W[1] = TAU_MAX
     n = 2
     xa = xb = ya = yb = 2.0 * TAU_MAX  # x: falling part [xa, xb], region f >= bx from xa on
     # the kink z* is approached from inside the dip (z* (1 - 1e-12)): just beyond it the axis
@@ -324,21 +340,17 @@ def _robust(dx, dy, vx, vy, L, best_tau, best_t, fast_tau, fast_ok):
     if bx < _INF:
         xa = _tau_x(zxm)
         xb = _tau_x(zxs * (1.0 - 1e-12))
-        pts[n] = xa
-        pts[n + 1] = xb
-        n += 2
+        n = _insert(W, _insert(W, n, xa), xb)
     if by < _INF:  # y: rising part [ya, yb], region f >= by up to yb
         ya = _tau_y(zys * (1.0 - 1e-12))
         yb = _tau_y(zym)
-        pts[n] = ya
-        pts[n + 1] = yb
-        n += 2
-    p = np.sort(pts[:n])
-    txs = np.full(n, np.nan)
-    tys = np.full(n, np.nan)
+        n = _insert(W, _insert(W, n, ya), yb)
+    for e in range(n):
+        W[6 + e] = np.nan
+        W[12 + e] = np.nan
     for i in range(n - 1):
-        a = p[i]
-        b = p[i + 1]
+        a = W[i]
+        b = W[i + 1]
         if not b > a:
             continue
         m = math.sqrt(a * b)
@@ -352,20 +364,20 @@ def _robust(dx, dy, vx, vy, L, best_tau, best_t, fast_tau, fast_ok):
         if dirx != diry and fast_ok and a <= fast_tau <= b:
             continue  # the fast search's crossing is this piece's minimum
         for e in (i, i + 1):
-            if not txs[e] == txs[e]:
-                tx, ty, _, _, _ = _eval(dx, dy, vx, vy, L, p[e])
-                txs[e] = tx
-                tys[e] = ty
+            if not W[6 + e] == W[6 + e]:
+                tx, ty, _, _, _ = _eval(dx, dy, vx, vy, L, W[e])
+                W[6 + e] = tx
+                W[12 + e] = ty
                 if max(tx, ty) < best_t:
                     best_t = max(tx, ty)
-                    best_tau = p[e]
+                    best_tau = W[e]
         if dirx == diry:  # both the same way: the minimum of the piece is at an end
             continue
-        ga = txs[i] - tys[i]
-        gb = txs[i + 1] - tys[i + 1]
+        ga = W[6 + i] - W[12 + i]
+        gb = W[7 + i] - W[13 + i]
         if not (dirx * ga <= 0.0 < dirx * gb):
             continue
-        if max(min(txs[i], txs[i + 1]), min(tys[i], tys[i + 1])) >= best_t:
+        if max(min(W[6 + i], W[7 + i]), min(W[12 + i], W[13 + i])) >= best_t:
             continue  # the crossing cannot beat the best so far
         la = math.log(a)
         lb = math.log(b)
@@ -464,7 +476,7 @@ def plan_2d(dx, dy, vx, vy, vmax, acc, brake):
 # constant offsets, a constant trip count): that is what lets LLVM prove the lanes independent
 # and vectorise the lockstep loop (with one array per quantity it gives up on the alias checks).
 _IN_ROWS = 12  # dx, dy, vx, vy, then the 8 constants of _lims
-_ST_ROWS = 10  # tau, lo, hi, s_old, s_cur, tau evaluated, t_x, t_y, done, converged
+_ST_ROWS = 11  # tau, lo, hi, s_old, s_cur, tau evaluated, t_x, t_y, done, converged, above the limit
 
 
 @njit(**_OPT)
@@ -488,8 +500,45 @@ def _lockstep(IN, ST):
         ST[9 * BLOCK + j] = 1.0 if conv else 0.0
 
 
+@njit(inline="always", **_OPT)
+def _all_done(ST, n):
+    """True when the search of each of the first ``n`` lanes is done."""
+    for j in range(n):
+        if ST[8 * BLOCK + j] == 0.0:
+            return False
+    return True
+
+
+@njit(inline="always", **_OPT)
+def _lower(dx, dy, vx, vy, L, tx, ty):
+    """A lower bound of the duration [s] from the axes' times t_x, t_y at any one split.
+
+    For splits giving x a smaller share than that one, t_x is at least min(t_x, 2 d_x / u_x of a
+    dip) (an axis' time only falls inside its dip, down to 2 d / u at its end; see the module
+    docstring); for the others, t_y likewise. So every split's max(t_x, t_y) is at least the
+    smaller of the two.
+    """
+    bx = _dip(dx, vx, L[0], L[2])[2]
+    by = _dip(dy, vy, L[0], L[2])[2]
+    return min(min(tx, bx), min(ty, by))
+
+
+@njit(inline="always", **_OPT)
+def _prune(IN, ST, n, o0, lim, slack):
+    """Mark (done, above the limit) the lanes whose lower bound ``_lower`` has lb (1 - slack) > lim."""
+    for j in range(n):
+        if ST[10 * BLOCK + j] == 0.0:
+            L = (IN[4 * BLOCK + j], IN[5 * BLOCK + j], IN[6 * BLOCK + j], IN[7 * BLOCK + j], IN[8 * BLOCK + j],
+                 IN[9 * BLOCK + j], IN[10 * BLOCK + j], IN[11 * BLOCK + j])
+            lb = _lower(IN[j], IN[BLOCK + j], IN[2 * BLOCK + j], IN[3 * BLOCK + j], L, ST[6 * BLOCK + j],
+                        ST[7 * BLOCK + j])
+            if lb * (1.0 - slack) > lim[o0 + j]:
+                ST[8 * BLOCK + j] = 1.0
+                ST[10 * BLOCK + j] = 1.0
+
+
 @njit(**_OPT)
-def _block(IN, ST, n, out, o0):
+def _block(IN, ST, n, out, o0, lim, slack):
     """Durations [s] of the first ``n`` lanes of a block into ``out[o0:o0 + n]``.
 
     ``IN`` holds every lane's inputs (lanes from ``n`` on: any valid padding). ``N_LOCKSTEP``
@@ -497,6 +546,10 @@ def _block(IN, ST, n, out, o0):
     the scalar code alone). The result is
     ``_time_at(..., _sync_tau(...))`` of each target, bit for bit: a search that is done is
     frozen, so its last evaluation is the one the scalar search stopped at.
+
+    With limits (``lim`` aligned with ``out``; none when empty), a lane whose ``_lower`` bound
+    after a lockstep step has lb (1 - slack) > lim gets +inf instead: it stops there (frozen as
+    done), and skips the scalar finish.
     """
     if n < SCALAR_BELOW:
         for j in range(n):
@@ -514,9 +567,18 @@ def _block(IN, ST, n, out, o0):
         ST[3 * BLOCK + j] = _INF
         ST[4 * BLOCK + j] = _INF
         ST[8 * BLOCK + j] = 0.0
-    for _ in range(N_LOCKSTEP):
+        ST[10 * BLOCK + j] = 0.0
+    bounded = lim.size > 0
+    for it in range(N_LOCKSTEP):
         _lockstep(IN, ST)
+        if bounded:
+            _prune(IN, ST, n, o0, lim, slack)
+        if _all_done(ST, n):
+            break  # a lane that is done stays frozen: more steps would change nothing
     for j in range(n):
+        if ST[10 * BLOCK + j] != 0.0:
+            out[o0 + j] = _INF
+            continue
         L = (IN[4 * BLOCK + j], IN[5 * BLOCK + j], IN[6 * BLOCK + j], IN[7 * BLOCK + j], IN[8 * BLOCK + j],
              IN[9 * BLOCK + j], IN[10 * BLOCK + j], IN[11 * BLOCK + j])
         dx, dy, vx, vy = IN[j], IN[BLOCK + j], IN[2 * BLOCK + j], IN[3 * BLOCK + j]
@@ -532,8 +594,8 @@ def _block(IN, ST, n, out, o0):
 
 
 @njit(**_OPT)
-def _robot_row(px, py, vx, vy, L, T, out, IN, ST):
-    """Durations [s] out (N,) of one robot (limits ``L``) to the targets T (N, 2)."""
+def _robot_row(px, py, vx, vy, L, T, out, IN, ST, lim, slack):
+    """Durations [s] out (N,) of one robot (limits ``L``) to the targets T (N, 2) (``lim``: see ``_block``)."""
     n_t = T.shape[0]
     for j in range(BLOCK):
         IN[2 * BLOCK + j] = vx
@@ -545,13 +607,23 @@ def _robot_row(px, py, vx, vy, L, T, out, IN, ST):
         for j in range(BLOCK):
             IN[j] = T[i0 + j, 0] - px if j < n else 1.0
             IN[BLOCK + j] = T[i0 + j, 1] - py if j < n else 1.0
-        _block(IN, ST, n, out, i0)
+        _block(IN, ST, n, out, i0, lim, slack)
 
 
 @njit(**_OPT)
 def times_robot(px, py, vx, vy, vmax, acc, brake, T, out):
     """Durations [s] out (N,) of one robot (position, velocity, limits: scalars) to targets T (N, 2)."""
-    _robot_row(px, py, vx, vy, _lims(vmax, acc, brake), T, out, np.empty(_IN_ROWS * BLOCK), np.empty(_ST_ROWS * BLOCK))
+    _robot_row(px, py, vx, vy, _lims(vmax, acc, brake), T, out, np.empty(_IN_ROWS * BLOCK), np.empty(_ST_ROWS * BLOCK),
+               np.empty(0), 0.0)
+
+
+@njit(**_OPT)
+def times_robot_below(px, py, vx, vy, vmax, acc, brake, T, lim, slack, out):
+    """``times_robot``, except that out[i] = +inf where a lower bound of the duration, shrunk by
+    (1 - slack), is above lim[i] (N,): the target then takes longer than lim[i], provided
+    ``slack`` covers the bound's rounding. Elsewhere the duration, bit for bit."""
+    _robot_row(px, py, vx, vy, _lims(vmax, acc, brake), T, out, np.empty(_IN_ROWS * BLOCK), np.empty(_ST_ROWS * BLOCK),
+               lim, slack)
 
 
 @njit(**_OPT)
@@ -559,8 +631,9 @@ def times_outer(P, V, VM, AC, BR, T, out):
     """Durations [s] out (K, N): robot k (P, V (K, 2); limits (K,)) to target T[i] (T (N, 2))."""
     IN = np.empty(_IN_ROWS * BLOCK)
     ST = np.empty(_ST_ROWS * BLOCK)
+    no_lim = np.empty(0)
     for k in range(P.shape[0]):
-        _robot_row(P[k, 0], P[k, 1], V[k, 0], V[k, 1], _lims(VM[k], AC[k], BR[k]), T, out[k], IN, ST)
+        _robot_row(P[k, 0], P[k, 1], V[k, 0], V[k, 1], _lims(VM[k], AC[k], BR[k]), T, out[k], IN, ST, no_lim, 0.0)
 
 
 @njit(**_OPT)
@@ -569,6 +642,7 @@ def times_flat(dx, dy, vx, vy, vmax, acc, brake, out):
     n_t = out.size
     IN = np.empty(_IN_ROWS * BLOCK)
     ST = np.empty(_ST_ROWS * BLOCK)
+    no_lim = np.empty(0)
     for i0 in range(0, n_t, BLOCK):
         n = min(BLOCK, n_t - i0)
         for j in range(BLOCK):
@@ -580,7 +654,7 @@ def times_flat(dx, dy, vx, vy, vmax, acc, brake, out):
             L = _lims(vmax[i], acc[i], brake[i])
             for m in range(8):
                 IN[(4 + m) * BLOCK + j] = L[m]
-        _block(IN, ST, n, out, i0)
+        _block(IN, ST, n, out, i0, no_lim, 0.0)
 
 
 @njit(**_OPT)
