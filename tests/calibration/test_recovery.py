@@ -65,8 +65,16 @@ def test_redirect(plants, name, seed):
     if c.plant.kick_keeps_spin:
         immediate = next(s for s in r.scores if s.name == "immediate")
         assert immediate.rms_deg > 1.5 * chosen.rms_deg  # the bend is real and the settled model holds it
-    err, nominal = redirect_truth_errors(c)
+    shares = []
+    err, nominal = redirect_truth_errors(c, shares=shares)
     assert len(err) >= 6
     rms = math.sqrt(float(np.mean(err ** 2)))
     assert rms < 3.5 and np.max(np.abs(err)) < 7.0, err
     assert rms < 0.6 * math.sqrt(float(np.mean(nominal ** 2))), (err, nominal)
+    if c.plant.kick_keeps_spin and name == "varied":
+        # the kept spin, in the AI's terms: the share that turns the true kicked ball into the true
+        # settled direction (0.8-0.9 on MuJoCo's varied plants); the calibration found 0.6-0.7 when it
+        # fitted the share to the whole track's shape (docs/calibration.md, "Spin-keeping plants")
+        true = float(np.median([s for s in shares if s is not None]))
+        assert abs(r.immediate.spin_kept - true) < 0.1 and abs(r.spin_kept - true) < 0.1, (r.immediate.spin_kept,
+                                                                                            r.spin_kept, true)

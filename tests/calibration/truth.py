@@ -13,6 +13,7 @@ import numpy as np
 
 from sslcombo.calibration.bed import EngineBed
 from sslcombo.calibration.embedded import embedded_bed
+from sslcombo.calibration.fit_redirect import spin_from_direction
 from sslcombo.calibration.layout import area_of, ball_at_kicker, kick_lane, parked, redirect_layout
 from sslcombo.calibration.routine import Plan, calibrate
 from sslcombo.frames import KickMode, RobotCommand
@@ -162,11 +163,14 @@ def ball_prediction_errors(c: Calibrated, key=("blue", 0), speeds=(2.0, 3.0, 4.0
     return cal_err, nominal_err
 
 
-def redirect_truth_errors(c: Calibrated, n: int = 10, seed: int = 7):
+def redirect_truth_errors(c: Calibrated, n: int = 10, seed: int = 7, shares: list | None = None):
     """[deg] per held-out redirect (fresh, on the truth engine): the calibrated model's predicted
     settled direction minus the true one, and the same for the nominal physical model
     ``RedirectModel()``. Inputs as the AI would have them: the robot's heading, the true incoming
-    velocity at the contact, the kicker calibration's launch speed for the commanded kick."""
+    velocity at the contact, the kicker calibration's launch speed for the commanded kick.
+    ``shares``: a list that gets each redirect's true kept-spin share in the AI's terms (the one
+    that turns the true velocity just after the kick into the true settled direction with the
+    calibrated ball, ``fit_redirect.spin_from_direction``; None when that cannot be told)."""
     sim, prof, rng = c.sim, load_robot_profile(PROFILE), np.random.default_rng(seed)
     area = area_of(sim.field, prof.radius, 0.0215)
     model, ball = c.cal.redirect.model, c.cal.ball.model
@@ -222,4 +226,6 @@ def redirect_truth_errors(c: Calibrated, n: int = 10, seed: int = 7):
 
         errs.append(err(model))
         nominal.append(err(RedirectModel()))
+        if shares is not None:
+            shares.append(spin_from_direction(ball.k_switch, np.array(ev.detail["v_out"]), v_in, true))
     return np.array(errs), np.array(nominal)

@@ -11,7 +11,8 @@ friction pulls the ball along minus that slip at ``acc_slide`` until it rolls, a
 velocity, bent towards the incoming direction; then it rolls straight at ``acc_roll``. The
 *launch-equivalent* velocity ``settled / k_switch`` is the fresh kick that the AI's two-phase
 model would turn into the same rolling ball. The tail of the track after the slide also gives a
-model-free settled direction, which the hold-out tests use.
+model-free settled direction, which the hold-out tests use; the spin share is the one that turns
+``v_out`` (fitted to the early slide) into that direction (``fit_outgoing`` says why).
 
 **The models.** ``MODELS`` are the candidates (``immediate``: the physical law fitted to the
 velocity just after the kick, no bend; ``settled``: the linear law fitted straight to the
@@ -41,6 +42,9 @@ SPIN_BOUNDS = (0.0, 1.5)  #: [1] spin kept through the kick, as a share of the i
 TAIL_MIN = 8  #: detections needed after the slide for a model-free settled direction
 TAIL_SPAN = 0.2  #: [m] and the distance they must span
 VELOCITY_SCALE = 0.08  #: [m/s] soft-L1 scale of the model fits
+EARLY_SHARE = 0.75  #: ``v_out`` is fitted to the detections of the first this share of the fitted slide ...
+EARLY_MIN = 8  #: ... and at least this many
+SPIN_DIRECTION_MIN = 0.2  #: [1] the spin share from the settled direction needs |sin(v_in, settled)| >= this
 
 
 @dataclass(frozen=True, slots=True)
@@ -113,12 +117,9 @@ class Outgoing:
     rms: float  #: [m] rms position residual
 
 
-def fit_outgoing(ball: TwoPhaseBall, t, xy, p_c, v_in, scale: float = 0.004) -> Outgoing:
-    """Fit the detections ``xy`` [m] (n, 2) at ``t`` [s] after a kick (``t`` from the contact) at about
-    ``p_c`` [m] of a ball that came in at ``v_in`` [m/s] (its rolling spin): robust least squares of
-    ``spin_positions`` over the contact point, ``v_out`` and the spin, from two spin starts."""
-    t, xy = np.asarray(t, dtype=float), np.asarray(xy, dtype=float)
-    v_in = np.asarray(v_in, dtype=float)
+def _fit_spun(ball: TwoPhaseBall, t, xy, p_c, v_in, scale: float):
+    """Robust least squares of ``spin_positions`` to ``xy`` over the kick point, ``v_out`` and the
+    spin share, from two spin starts: (kick point, v_out, spin, per-detection residuals [m])."""
     j = min(len(t) - 1, 5)
     v0 = (xy[j] - xy[0]) / max(t[j] - t[0], 1e-3)
 
@@ -133,21 +134,64 @@ def fit_outgoing(ball: TwoPhaseBall, t, xy, p_c, v_in, scale: float = 0.004) -> 
         if best is None or r.cost < best.cost:
             best = r
     p = best.x
-    v_out, spin = p[2:4], float(p[4])
+    return p[0:2], p[2:4], float(p[4]), np.linalg.norm(residuals(p).reshape(-1, 2), axis=1)
+
+
+def _tail_direction(ball: TwoPhaseBall, t, xy, v_out, spin, v_in) -> float:
+    """[rad] the model-free direction of the detections after the slide ``v_out``/``spin`` implies (nan: too short)."""
+    slip = v_out - spin * v_in
+    t_sl = float(np.linalg.norm(slip)) * (1.0 - ball.k_switch) / ball.acc_slide
+    tail = t > t_sl + 0.05
+    if tail.sum() < TAIL_MIN:
+        return math.nan
+    seg = xy[tail]
+    d = seg[-1] - seg[0]
+    if math.hypot(d[0], d[1]) < TAIL_SPAN:
+        return math.nan
+    axis = np.linalg.svd(seg - seg.mean(axis=0), full_matrices=False)[2][0]
+    axis = axis if axis @ d > 0 else -axis
+    return math.atan2(axis[1], axis[0])
+
+
+def spin_from_direction(k_switch: float, v_out, v_in, direction: float) -> float | None:
+    """[1] the share of the incoming rolling spin that turns ``v_out`` [m/s] into a settled ball
+    going in ``direction`` [rad] (``k v_out + (1 - k) spin v_in`` along it), or None when the
+    incoming ball is too near that direction to tell (``SPIN_DIRECTION_MIN``)."""
+    e = np.array([-math.sin(direction), math.cos(direction)])
+    across = float(e @ np.asarray(v_in, dtype=float))
+    if abs(across) < SPIN_DIRECTION_MIN * float(np.linalg.norm(v_in)):
+        return None
+    return -k_switch * float(e @ np.asarray(v_out, dtype=float)) / ((1.0 - k_switch) * across)
+
+
+def fit_outgoing(ball: TwoPhaseBall, t, xy, p_c, v_in, scale: float = 0.004) -> Outgoing:
+    """Fit the detections ``xy`` [m] (n, 2) at ``t`` [s] after a kick (``t`` from the contact) at about
+    ``p_c`` [m] of a ball that came in at ``v_in`` [m/s] (its rolling spin).
+
+    Three steps. (1) The spun path (``spin_positions``: kick point, ``v_out`` and the spin free) over
+    the whole track gives the slide's length and, after it, the model-free settled direction
+    (the tail's line). (2) ``v_out`` is refitted over the first ``EARLY_SHARE`` of that slide
+    only. (3) The spin share is the one that turns that ``v_out`` into the tail's direction
+    (``spin_from_direction``). Why not the whole-track fit's share: the constant-deceleration slide
+    and roll do not draw a real (MuJoCo's) spun ball over a whole track, and the fit paid for the
+    mismatch with the spin, turning ``v_out`` towards the settled direction by 1-4 degrees and
+    finding a share of 0.6-0.7 where the ball's settled direction says 0.85 (docs/calibration.md).
+    Without a tail (a short track) the whole-track fit's share is kept."""
+    t, xy = np.asarray(t, dtype=float), np.asarray(xy, dtype=float)
+    v_in = np.asarray(v_in, dtype=float)
+    p_fit, v_out, spin, err = _fit_spun(ball, t, xy, p_c, v_in, scale)
+    tail_angle = _tail_direction(ball, t, xy, v_out, spin, v_in)
+    if math.isfinite(tail_angle):
+        slip = v_out - spin * v_in
+        t_sl = float(np.linalg.norm(slip)) * (1.0 - ball.k_switch) / ball.acc_slide
+        early = t <= max(EARLY_SHARE * t_sl, t[min(EARLY_MIN, len(t)) - 1])
+        _, v_early, _, _ = _fit_spun(ball, t[early], xy[early], p_fit, v_in, scale)
+        s_dir = spin_from_direction(ball.k_switch, v_early, v_in, tail_angle)
+        if s_dir is not None:
+            v_out, spin = v_early, float(np.clip(s_dir, *SPIN_BOUNDS))
     slip = v_out - spin * v_in
     t_sl = float(np.linalg.norm(slip)) * (1.0 - ball.k_switch) / ball.acc_slide
     v_set = ball.k_switch * v_out + (1.0 - ball.k_switch) * spin * v_in
-    tail = t > t_sl + 0.05
-    tail_angle = math.nan
-    if tail.sum() >= TAIL_MIN:
-        seg = xy[tail]
-        d = seg[-1] - seg[0]
-        if math.hypot(d[0], d[1]) >= TAIL_SPAN:
-            centred = seg - seg.mean(axis=0)
-            axis = np.linalg.svd(centred, full_matrices=False)[2][0]
-            axis = axis if axis @ d > 0 else -axis
-            tail_angle = math.atan2(axis[1], axis[0])
-    err = np.linalg.norm(residuals(p).reshape(-1, 2), axis=1)
     return Outgoing(np.array(v_out), spin, v_set, t_sl, tail_angle, float(np.sqrt(np.mean(err ** 2))))
 
 
