@@ -156,10 +156,10 @@ def _tail_direction(ball: TwoPhaseBall, t, xy, v_out, spin, v_in) -> float:
 def spin_from_direction(k_switch: float, v_out, v_in, direction: float) -> float | None:
     """[1] the share of the incoming rolling spin that turns ``v_out`` [m/s] into a settled ball
     going in ``direction`` [rad] (``k v_out + (1 - k) spin v_in`` along it), or None when the
-    incoming ball is too near that direction to tell (``SPIN_DIRECTION_MIN``)."""
+    incoming ball's line is too near that direction to tell (``SPIN_DIRECTION_MIN``), or it was at rest."""
     e = np.array([-math.sin(direction), math.cos(direction)])
     across = float(e @ np.asarray(v_in, dtype=float))
-    if abs(across) < SPIN_DIRECTION_MIN * float(np.linalg.norm(v_in)):
+    if not abs(across) > SPIN_DIRECTION_MIN * float(np.linalg.norm(v_in)):  # also a ball from rest
         return None
     return -k_switch * float(e @ np.asarray(v_out, dtype=float)) / ((1.0 - k_switch) * across)
 
