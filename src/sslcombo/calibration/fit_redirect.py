@@ -137,11 +137,14 @@ def _fit_spun(ball: TwoPhaseBall, t, xy, p_c, v_in, scale: float):
     return p[0:2], p[2:4], float(p[4]), np.linalg.norm(residuals(p).reshape(-1, 2), axis=1)
 
 
+def _slide_time(ball: TwoPhaseBall, v_out, spin: float, v_in) -> float:
+    """[s] how long a ball kicked to ``v_out`` with ``spin`` of a ball rolling at ``v_in`` slides."""
+    return float(np.linalg.norm(v_out - spin * v_in)) * (1.0 - ball.k_switch) / ball.acc_slide
+
+
 def _tail_direction(ball: TwoPhaseBall, t, xy, v_out, spin, v_in) -> float:
     """[rad] the model-free direction of the detections after the slide ``v_out``/``spin`` implies (nan: too short)."""
-    slip = v_out - spin * v_in
-    t_sl = float(np.linalg.norm(slip)) * (1.0 - ball.k_switch) / ball.acc_slide
-    tail = t > t_sl + 0.05
+    tail = t > _slide_time(ball, v_out, spin, v_in) + 0.05
     if tail.sum() < TAIL_MIN:
         return math.nan
     seg = xy[tail]
@@ -176,23 +179,21 @@ def fit_outgoing(ball: TwoPhaseBall, t, xy, p_c, v_in, scale: float = 0.004) -> 
     and roll do not draw a real (MuJoCo's) spun ball over a whole track, and the fit paid for the
     mismatch with the spin, turning ``v_out`` towards the settled direction by 1-4 degrees and
     finding a share of 0.6-0.7 where the ball's settled direction says 0.85 (docs/calibration.md).
-    Without a tail (a short track) the whole-track fit's share is kept."""
+    Without a tail (a short track) the whole-track fit's share is kept. ``rms`` is the whole-track
+    fit's residual."""
     t, xy = np.asarray(t, dtype=float), np.asarray(xy, dtype=float)
     v_in = np.asarray(v_in, dtype=float)
     p_fit, v_out, spin, err = _fit_spun(ball, t, xy, p_c, v_in, scale)
     tail_angle = _tail_direction(ball, t, xy, v_out, spin, v_in)
     if math.isfinite(tail_angle):
-        slip = v_out - spin * v_in
-        t_sl = float(np.linalg.norm(slip)) * (1.0 - ball.k_switch) / ball.acc_slide
-        early = t <= max(EARLY_SHARE * t_sl, t[min(EARLY_MIN, len(t)) - 1])
+        early = t <= max(EARLY_SHARE * _slide_time(ball, v_out, spin, v_in), t[min(EARLY_MIN, len(t)) - 1])
         _, v_early, _, _ = _fit_spun(ball, t[early], xy[early], p_fit, v_in, scale)
         s_dir = spin_from_direction(ball.k_switch, v_early, v_in, tail_angle)
         if s_dir is not None:
             v_out, spin = v_early, float(np.clip(s_dir, *SPIN_BOUNDS))
-    slip = v_out - spin * v_in
-    t_sl = float(np.linalg.norm(slip)) * (1.0 - ball.k_switch) / ball.acc_slide
     v_set = ball.k_switch * v_out + (1.0 - ball.k_switch) * spin * v_in
-    return Outgoing(np.array(v_out), spin, v_set, t_sl, tail_angle, float(np.sqrt(np.mean(err ** 2))))
+    return Outgoing(np.array(v_out), spin, v_set, _slide_time(ball, v_out, spin, v_in), tail_angle,
+                    float(np.sqrt(np.mean(err ** 2))))
 
 
 def measure(ball: TwoPhaseBall, data: RedirectData, scale: float = 0.004) -> RedirectSample:
