@@ -117,9 +117,11 @@ class Outgoing:
     rms: float  #: [m] rms position residual
 
 
-def _fit_spun(ball: TwoPhaseBall, t, xy, p_c, v_in, scale: float):
-    """Robust least squares of ``spin_positions`` to ``xy`` over the kick point, ``v_out`` and the
-    spin share, from two spin starts: (kick point, v_out, spin, per-detection residuals [m])."""
+def fit_spun(ball: TwoPhaseBall, t, xy, p_c, v_in, scale: float):
+    """The spun path (``spin_positions``) fitted to the detections ``xy`` [m] at ``t`` [s] after the
+    kick by robust least squares over the kick point (from ``p_c`` [m]), ``v_out`` and the share of
+    the spin of a ball rolling at ``v_in`` [m/s], from two spin starts: (kick point [m], ``v_out``
+    [m/s], share [1], per-detection residuals [m])."""
     j = min(len(t) - 1, 5)
     v0 = (xy[j] - xy[0]) / max(t[j] - t[0], 1e-3)
 
@@ -183,11 +185,11 @@ def fit_outgoing(ball: TwoPhaseBall, t, xy, p_c, v_in, scale: float = 0.004) -> 
     fit's residual."""
     t, xy = np.asarray(t, dtype=float), np.asarray(xy, dtype=float)
     v_in = np.asarray(v_in, dtype=float)
-    p_fit, v_out, spin, err = _fit_spun(ball, t, xy, p_c, v_in, scale)
+    p_fit, v_out, spin, err = fit_spun(ball, t, xy, p_c, v_in, scale)
     tail_angle = _tail_direction(ball, t, xy, v_out, spin, v_in)
     if math.isfinite(tail_angle):
         early = t <= max(EARLY_SHARE * _slide_time(ball, v_out, spin, v_in), t[min(EARLY_MIN, len(t)) - 1])
-        _, v_early, _, _ = _fit_spun(ball, t[early], xy[early], p_fit, v_in, scale)
+        _, v_early, _, _ = fit_spun(ball, t[early], xy[early], p_fit, v_in, scale)
         s_dir = spin_from_direction(ball.k_switch, v_early, v_in, tail_angle)
         if s_dir is not None:
             v_out, spin = v_early, float(np.clip(s_dir, *SPIN_BOUNDS))
