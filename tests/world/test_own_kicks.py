@@ -65,3 +65,34 @@ def test_the_world_model_hands_out_the_kicked_ball_and_keeps_what_vision_showed(
     for f in frames(np.random.default_rng(4), truth, [("blue", 1, pose)], t0=0.0, t1=0.5, ball_miss=0.0):
         plain.update(f)
     assert not plain.state(0.75).ball.kick_predicted
+
+
+def test_the_bound_drops_only_robots_the_grid_finds_no_hit_for(monkeypatch):
+    # random balls rolling near moving, turning armed robots: the result with the bound is the grid's
+    # alone, bit for bit, and every robot the bound drops has no hit on the grid
+    import sslcombo.world.own_kicks as ok
+
+    rng = np.random.default_rng(17)
+    cases, hits, dropped = [], 0, 0
+    for _ in range(300):
+        rp, ang = rng.uniform(-0.3, 0.3, 2), rng.uniform(-math.pi, math.pi)  # the ball comes from ang
+        r = ArmedRobot(1, rp, rng.uniform(-1.0, 1.0, 2), ang + rng.normal(0.0, 0.5), rng.uniform(-4, 4),
+                       rng.uniform(0.5, 6.0), rng.uniform(-0.05, 0.1), rng.uniform(0.1, 0.5), FACE, HALF)
+        d = rng.uniform(0.05, 0.8)
+        pos = (float(rp[0] + d * math.cos(ang)), float(rp[1] + d * math.sin(ang)))
+        sp = rng.uniform(0.0, 6.0)
+        vel = (float(-sp * math.cos(ang + rng.normal(0, 0.2))), float(-sp * math.sin(ang + rng.normal(0, 0.2))))
+        cases.append((pos, vel, None if rng.random() < 0.5 else sp * 0.6, 0.0, rng.uniform(0.01, 0.5), r))
+    got = [kick_through(BALL, LAW, p, v, sw, t0, now, [r]) for p, v, sw, t0, now, r in cases]
+    keep = [ok._may_hit(p, v, min(now - t0, ok.HORIZON), now - t0, r) for p, v, sw, t0, now, r in cases]
+    monkeypatch.setattr(ok, "_may_hit", lambda *a: True)
+    for (p, v, sw, t0, now, r), k, kept in zip(cases, got, keep):
+        grid = kick_through(BALL, LAW, p, v, sw, t0, now, [r])
+        assert (k is None) == (grid is None)
+        if k is not None:
+            hits += 1
+            assert k.t == grid.t and np.array_equal(k.pos, grid.pos) and np.array_equal(k.vel, grid.vel)
+        if not kept:
+            dropped += 1
+            assert grid is None
+    assert hits > 20 and dropped > 40  # the cases test both sides of the bound

@@ -12,6 +12,10 @@ kick speed is the achieved one the skill wanted) and predicts the kicked ball on
 
 The filter's own state is not touched: this is only the state handed to the AI, and the next
 detection (of a kicked ball, or of one that was not kicked) takes over as before.
+
+Most calls find no kick: the ball is far from every armed kicker, or too slow. A bound in floats
+(``_may_hit``) drops those robots before the time grid is built; it only drops robots the grid
+test cannot find hitting, so the result is the grid's, bit for bit.
 """
 
 from __future__ import annotations
@@ -31,6 +35,7 @@ APPROACH = 0.0  #: [m/s] the ball comes at the face or grazes it (relative norma
 #: [m/s] a moving ball only: when a ball at rest (a pass) is kicked depends on how the robot gets
 #: to it, not on a predictable path
 MIN_SPEED = 0.5
+_SLACK = 1e-3  #: [m] the bound's allowance for round-off (far more than a grid step's)
 
 
 @dataclass(frozen=True, slots=True)
@@ -81,6 +86,9 @@ def kick_through(model: TwoPhaseBall, redirect: RedirectModel, pos, vel, switch,
     span = min(now - t0, HORIZON)
     if span <= 0 or not robots:
         return None
+    robots = [r for r in robots if _may_hit(pos, vel, span, now - t0, r)]
+    if not robots:
+        return None
     ts = np.arange(0.0, span + 1e-9, STEP)
     p, v = model.predict(np.asarray(pos, dtype=float), np.asarray(vel, dtype=float), ts, switch)
     best = None
@@ -109,3 +117,26 @@ def kick_through(model: TwoPhaseBall, redirect: RedirectModel, pos, vel, switch,
     sw = model.k_switch * sp
     p2, v2 = model.predict(p[i], v_out, now - (t0 + tc), sw)
     return PredictedKick(r.robot_id, t0 + tc, np.asarray(p2, dtype=float), np.asarray(v2, dtype=float), sw)
+
+
+def _may_hit(pos, vel, span: float, back: float, r: ArmedRobot) -> bool:
+    """False when the ball (at ``pos`` with ``vel``, over ``span`` [s]) cannot meet the kicker of ``r``
+    in ``kick_through``'s test, whose robot moves back from ``now`` by at most ``back`` [s].
+
+    The ball's centre stays on the segment it covers in ``span`` at its current speed (it only slows),
+    the robot's centre on the segment its velocity covers in ``back``; a hit needs the ball's centre
+    within ``hypot(face + REACH, half_face)`` of the robot's (for any face
+    longer than 1 cm) and the ball at ``MIN_SPEED`` or faster.
+    Each segment lies in the disc around its midpoint, so discs farther apart than that reach
+    cannot hit.
+    """
+    x, y, vx, vy = float(pos[0]), float(pos[1]), float(vel[0]), float(vel[1])
+    speed = math.hypot(vx, vy)
+    if speed < MIN_SPEED * (1.0 - 1e-9):
+        return False
+    rx, ry = float(r.pos[0]), float(r.pos[1])
+    rvx, rvy = float(r.vel[0]), float(r.vel[1])
+    gap = math.hypot((x + 0.5 * vx * span) - (rx - 0.5 * rvx * back), (y + 0.5 * vy * span) - (ry - 0.5 * rvy * back))
+    along = max(abs(r.face + REACH), abs(r.face - 2 * REACH - 0.02))  # the grid's test of ``along``
+    reach = math.hypot(along, r.half_face) + 0.5 * speed * span + 0.5 * math.hypot(rvx, rvy) * back
+    return gap <= reach + _SLACK

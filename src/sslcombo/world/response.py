@@ -18,7 +18,7 @@ model's vision updates correct them.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from ..errors import ConfigError
 
@@ -37,6 +37,8 @@ class RobotResponse:
     braking: float = _INF  #: [m/s^2] slowing-down limit
     max_angular_speed: float = _INF  #: [rad/s]
     angular_acceleration: float = _INF  #: [rad/s^2]
+    #: ``gain``, computed once (``respond`` runs for every command of every robot in every state)
+    _k: float = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         for name in ("time_constant", "command_delay"):
@@ -49,6 +51,7 @@ class RobotResponse:
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and not isinstance(v, bool) and v > 0 and not math.isnan(v)):
                 raise ConfigError(f"robot response {name} must be a number > 0 (inf: no limit), got {v!r}")
+        object.__setattr__(self, "_k", lag_gain(self.period, self.time_constant))
 
     @classmethod
     def of(cls, profile, vision=None, *, period: float, command_delay: float | None = None) -> "RobotResponse":
@@ -68,7 +71,7 @@ class RobotResponse:
     @property
     def gain(self) -> float:
         """[1] the lag's fraction ``k`` of the difference to the command taken per period."""
-        return lag_gain(self.period, self.time_constant)
+        return self._k
 
     def respond(self, vx: float, vy: float, w: float, theta: float, forward: float, left: float,
                 angular: float) -> tuple[float, float, float]:
@@ -80,7 +83,7 @@ class RobotResponse:
         if sp > self.max_speed:
             tx *= self.max_speed / sp
             ty *= self.max_speed / sp
-        k = self.gain
+        k = self._k
         dx = (tx - vx) * k
         dy = (ty - vy) * k
         cap = (self.braking if dx * vx + dy * vy < 0.0 else self.acceleration) * self.period
