@@ -30,7 +30,8 @@ KERNEL_MODULES = ("sslcombo.motion._kernels", "sslcombo.analysis._kernels", "ssl
                   "sslcombo.sim.contact_scan", "sslcombo.sim.vision", "sslcombo.stp.success_features",
                   "sslcombo.world.kick_fit", "sslcombo.stp.skills.aim_kernels",
                   "sslcombo.stp.skills.shot_kernels",
-                  "sslcombo.stp.skills.corridor_kernel")
+                  "sslcombo.stp.skills.corridor_kernel",
+                  "sslcombo.stp.skills.meeting_kernel")
 MESSAGE = "compiling kernels (first run only)"
 
 

@@ -82,3 +82,53 @@ def test_mode_names():
     assert ControlMode.parse("along-pass-line") is ControlMode.ALONG_PASS_LINE
     with pytest.raises(ValueError, match="perpendicular"):
         ControlMode.parse("sideways")
+
+
+def _along_line_numpy(path, robot_pos, robot_vel, centre_offset, profile, margin=0.05, samples=40, back_reach=0.5,
+                      tolerance=0.02):
+    """The numpy search ``along_line_meeting`` had before it was compiled (``meeting_kernel``)."""
+    pos = np.asarray(robot_pos, dtype=float)
+    off = np.asarray(centre_offset, dtype=float)
+    s_end = min(path.length, max(path.along(pos + off) + back_reach, 0.0))
+    s = np.linspace(0.0, s_end, samples)
+    centres = path.point(s) - off
+    gap = centres - pos
+    dist = np.hypot(gap[:, 0], gap[:, 1])
+    goals = centres - gap * (np.minimum(dist, tolerance) / np.maximum(dist, 1e-12))[:, None]
+    t_robot = time_to_reach(pos, robot_vel, goals, profile.max_speed, profile.acceleration, profile.braking)
+    t_robot = np.where(dist <= tolerance, 0.0, t_robot)
+    slack = path.time_at(s) - path.t0 - (t_robot + margin)
+    ok = np.nonzero(slack >= 0.0)[0]
+    if ok.size == 0:
+        i = int(np.argmax(slack))
+        return float(s[i]), path.t0 + float(t_robot[i])
+    i = int(ok[0])
+    if i == 0:
+        return 0.0, path.t0 + float(t_robot[0])
+    f = slack[i - 1] / (slack[i - 1] - slack[i])
+    return float(s[i - 1] + f * (s[i] - s[i - 1])), path.t0 + float(t_robot[i - 1] + f * (t_robot[i] - t_robot[i - 1]))
+
+
+def test_the_compiled_along_line_search_gives_the_numpy_search_s_numbers():
+    rng = np.random.default_rng(6)
+    kinds = set()
+    for _ in range(300):
+        ang = rng.uniform(-math.pi, math.pi)
+        path = _path(pos=tuple(rng.uniform(-2, 2, 2)), vel=tuple(rng.uniform(0.3, 6.0) * np.array([math.cos(ang), math.sin(ang)])),
+                     now=float(rng.uniform(0, 20)))
+        if rng.random() < 0.3:  # a ball rolling already (switch above the speed)
+            path = type(path)(path.origin, path.direction, path.speed, path.speed * rng.uniform(1.0, 1.5), path.t0,
+                              path.model)
+        robot = path.origin + path.direction * rng.uniform(-0.5, 3.0) + rng.normal(0, 0.3, 2)
+        off = 0.1 * np.array([math.cos(ang + math.pi), math.sin(ang + math.pi)])
+        vel = rng.normal(0, 1.0, 2)
+        kw = dict(margin=float(rng.uniform(0, 0.1)), samples=int(rng.integers(2, 60)), back_reach=float(rng.uniform(0, 1)))
+        if rng.random() < 0.1:  # the robot is there already
+            robot, kw["margin"] = path.origin - off + rng.normal(0, 0.005, 2), 0.0
+        m = along_line_meeting(path, robot, vel, off, PROF, **kw)
+        s_ref, t_ref = _along_line_numpy(path, robot, vel, off, PROF, **kw)
+        s_ref = min(max(s_ref, 0.0), path.length)
+        assert (m.s, m.t, m.t_robot) == (s_ref, float(path.time_at(s_ref)), t_ref)
+        assert np.array_equal(m.ball_point, path.point(s_ref))
+        kinds.add("late" if m.t_robot > m.t else ("at once" if m.s == 0.0 else "crossing"))
+    assert kinds == {"late", "at once", "crossing"}  # every branch of the search was compared

@@ -34,6 +34,7 @@ from ...errors import ConfigError
 from ...motion.bangbang import time_to_reach
 from ...profiles import RobotProfile
 from .ball_path import BallPath
+from .meeting_kernel import meeting_crossing, meeting_goals
 
 
 class ControlMode(enum.Enum):
@@ -109,7 +110,8 @@ def along_line_meeting(path: BallPath, robot_pos, robot_vel, centre_offset, prof
     no later than the ball. The ball cannot pass through the robot, so only the path up to
     ``back_reach`` [m] beyond the point where the ball would meet the kicker of a robot that
     stays put is searched. The crossing is interpolated between ``samples`` points; if none is
-    reachable, the least late point of that stretch.
+    reachable, the least late point of that stretch. Compiled (``meeting_kernel``): the path is
+    ``BallPath``'s straight two-phase line.
     """
     if samples < 2:
         raise ConfigError(f"along-pass-line samples must be >= 2, got {samples!r}")
@@ -117,24 +119,13 @@ def along_line_meeting(path: BallPath, robot_pos, robot_vel, centre_offset, prof
     off = np.asarray(centre_offset, dtype=float)
     s_stay = path.along(pos + off)
     s_end = min(path.length, max(s_stay + back_reach, 0.0))
-    s = np.linspace(0.0, s_end, samples)
-    centres = path.point(s) - off
-    gap = centres - pos
-    dist = np.hypot(gap[:, 0], gap[:, 1])
-    pull = np.minimum(dist, tolerance) / np.maximum(dist, 1e-12)
-    goals = centres - gap * pull[:, None]  # within ``tolerance`` counts as there
+    o, d = path.origin, path.direction
+    s, goals, dist = meeting_goals(float(o[0]), float(o[1]), float(d[0]), float(d[1]), float(pos[0]), float(pos[1]),
+                                   float(off[0]), float(off[1]), float(s_end), int(samples), float(tolerance))
     t_robot = time_to_reach(pos, robot_vel, goals, profile.max_speed, profile.acceleration, profile.braking)
-    t_robot = np.where(dist <= tolerance, 0.0, t_robot)
-    t_ball = path.time_at(s) - path.t0
-    slack = t_ball - (t_robot + margin)  # >= 0: reachable in time
-    ok = np.nonzero(slack >= 0.0)[0]
-    if ok.size == 0:
-        i = int(np.argmax(slack))
-        return _meeting(path, float(s[i]), path.t0 + float(t_robot[i]))
-    i = int(ok[0])
-    if i == 0:
-        return _meeting(path, 0.0, path.t0 + float(t_robot[0]))
-    f = slack[i - 1] / (slack[i - 1] - slack[i])  # linear crossing between samples i-1 and i
-    s_x = float(s[i - 1] + f * (s[i] - s[i - 1]))
-    tr = float(t_robot[i - 1] + f * (t_robot[i] - t_robot[i - 1]))
-    return _meeting(path, s_x, path.t0 + tr)
+    m = path.model
+    sw = path.switch_speed
+    s_x, tr = meeting_crossing(s, t_robot, dist, float(tolerance), float(margin), float(path.speed),
+                               0.0 if sw is None else float(sw), sw is not None, float(m.k_switch),
+                               float(m.acc_slide), float(m.acc_roll), float(path.t0))
+    return _meeting(path, float(s_x), path.t0 + float(tr))
