@@ -371,9 +371,12 @@ def _bb_lower(dx, dy, vx, vy, vcap, ia, iv):
     au = abs(u)
     stop = (u < 0.0) | (u * u * ia > 2.0 * L)  # moving away or too fast: stop first, then from rest
     r = abs(L - 0.5 * u * au * ia)
-    vs = math.sqrt(r * ia)  # the peak speed from rest over r, divided by a
+    # one square root serves the branch taken: the peak speed from rest over r (stop), or of the
+    # direct motion, divided by a
+    sq = math.sqrt(r * ia if stop else L * ia + 0.5 * u * u * ia * ia)
+    vs = sq
     ts = au * ia + (2.0 * vs if vs * iv <= ia else 2.0 * vcap * ia + (r * iv - vcap * ia))
-    vp = math.sqrt(L * ia + 0.5 * u * u * ia * ia)  # / a
+    vp = sq
     t1 = (vcap - u) * ia
     t3 = vcap * ia
     td = 2.0 * vp - u * ia if vp * iv <= ia else t1 + t3 + max(L - 0.5 * (vcap + u) * t1 - 0.5 * vcap * t3, 0.0) * iv
@@ -392,10 +395,16 @@ def bangbang_lower(X, Y, P, V, A, B, VM, lb):
     (stop in |w| / a, return the w^2 / 2a from rest in at least sqrt 2 |w| / a).
     """
     for k in range(A.size):
-        a = max(A[k], B[k])
-        px, py, vx, vy = P[k, 0], P[k, 1], V[k, 0], V[k, 1]
-        vcap = math.sqrt(vx * vx + vy * vy + VM[k] * VM[k])
-        _bb_lower_row(X, Y, px, py, vx, vy, vcap, 1.0 / a, 1.0 / vcap, lb[k])
+        _bb_lower_row(X, Y, *_bb_robot(k, P, V, A, B, VM), lb[k])
+
+
+@nb.njit(cache=True, error_model="numpy", inline="always")
+def _bb_robot(k, P, V, A, B, VM):
+    """(px, py, vx, vy, vcap, 1/a, 1/vcap) of robot k for ``_bb_lower``."""
+    a = max(A[k], B[k])
+    px, py, vx, vy = P[k, 0], P[k, 1], V[k, 0], V[k, 1]
+    vcap = math.sqrt(vx * vx + vy * vy + VM[k] * VM[k])
+    return px, py, vx, vy, vcap, 1.0 / a, 1.0 / vcap
 
 
 @nb.njit(cache=True, error_model="numpy")
@@ -409,15 +418,22 @@ def bangbang_guess(X, Y, P, V, A, B, VM, lb, guess):
     """``bangbang_lower`` into ``lb`` (K, N), and per point the robot with the smallest bound (the
     first of them on a tie): the branch-and-bound's first choice, a heuristic (exactness never
     depends on it). Written as selects over whole rows, so that the loops vectorise."""
-    bangbang_lower(X, Y, P, V, A, B, VM, lb)
-    low = lb[0].copy()
-    for i in range(X.size):
-        guess[i] = 0
-    for k in range(1, A.size):
-        for i in range(X.size):
-            better = lb[k, i] < low[i]
-            low[i] = lb[k, i] if better else low[i]
-            guess[i] = k if better else guess[i]
+    low = np.empty(X.size)
+    for k in range(A.size):  # each robot's row of bounds, and the running argmin while it is in cache
+        _bb_lower_row(X, Y, *_bb_robot(k, P, V, A, B, VM), lb[k])
+        if k == 0:
+            low[:] = lb[0]
+            guess[:] = 0
+        else:
+            _argmin_row(lb[k], k, low, guess)
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _argmin_row(row, k, low, guess):
+    for i in range(row.size):
+        better = row[i] < low[i]
+        low[i] = row[i] if better else low[i]
+        guess[i] = k if better else guess[i]
 
 
 @nb.njit(cache=True, error_model="numpy")
