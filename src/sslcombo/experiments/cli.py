@@ -13,7 +13,7 @@ from pathlib import Path
 import click
 
 from ..errors import SslComboError
-from ..scenario import ENGINES, MAX_TRIALS
+from ..scenario import B_CONTROLS, ENGINES, MAX_TRIALS
 from .backends import BACKENDS
 
 
@@ -418,10 +418,12 @@ def learning_cmd(trials, workers, backend, scheduler, seed, fresh, record, progr
               help="Random arrangements drawn (Division A and B fields in turn).")
 @click.option("--arrangement-seed", type=click.IntRange(min=0), default=1313, show_default=True,
               help="Seed of the generator that draws the arrangements.")
+@click.option("--controls", type=click.Choice(B_CONTROLS), multiple=True, default=B_CONTROLS, show_default=True,
+              help="B's controls to run (repeat the option for several).")
 @_STUDY_OUT
 @_guard
 def arrangements_cmd(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine,
-                     calibration, ai, vision, adapt, arrangements, arrangement_seed, out):
+                     calibration, ai, vision, adapt, arrangements, arrangement_seed, controls, out):
     """The 1-2-3 shoot on random arrangements (redirect angle 20-110 deg, legs 0.8-2.5 m, Division A and B
     fields, a standing keeper), B perpendicular vs along the pass line; --calibration auto calibrates each
     plant once per field first."""
@@ -433,7 +435,7 @@ def arrangements_cmd(trials, workers, backend, scheduler, seed, fresh, record, p
     be = make_backend(opts.backend, opts.workers, opts.scheduler)
     try:
         doc = arrangements_study(out, opts, arrangements=arrangements, arrangement_seed=arrangement_seed, backend=be,
-                                 echo=lambda m: click.echo(m, err=True))
+                                 controls=tuple(controls), echo=lambda m: click.echo(m, err=True))
     finally:
         be.close()
     for mode, s in doc["summary"].items():
