@@ -30,7 +30,7 @@ from ..play import Play, PlayStep, Role
 from ..skills.shot_target import best_shot
 from ..tactics.holding import Hold
 from ..tactics.kicking import Pass, PrepareKick, Shoot
-from ..tactics.receiving import Receive
+from ..tactics.receiving import PivotShoot, Receive
 from ..tactics.redirecting import (Every, PositionForRedirect, PositionForShot, ReceiveAndRedirect,
                                    RedirectCourse)
 from .common import PlayContext, Termination, TimeTo, pass_time, step_timeout
@@ -281,7 +281,8 @@ def _finish(ctx: PlayContext, name: str, others: dict, one_touch: ReceiveAndRedi
     if ctx.params.c_finish == "one-touch":
         return [PlayStep(name, {**others, "C": one_touch}, ("C",), timeout)]
     return [PlayStep("receive", {**others, "C": Receive(ctx.skill)}, ("C",), timeout),
-            PlayStep(name, {**others, "C": Shoot(ctx.skill, ctx.params.shot_speed)}, ("C",), ctx.params.setup_timeout)]
+            PlayStep(name, {**others, "C": PivotShoot(ctx.skill, ctx.params.shot_speed)}, ("C",),
+                     ctx.params.setup_timeout)]
 
 
 def _course_options(p) -> dict:

@@ -5,8 +5,11 @@ reach (``motion.interception.earliest_interception`` with the kicker face on the
 incoming ball, its kicker armed with a zero-speed kick (``ON_CONTACT``, speed 0: the contact
 keeps only the redirect model's damped normal component -- the ball sensor acting as a
 damper); in the last ``cushion_time`` before contact it gives way along the ball's direction
-at ``cushion_fraction`` of the ball's speed. ``SETTLE``: the ball is near and slow (after the
-contact, or a slow pass): close in on it gently until it lies at the kicker face.
+at the speed that leaves the ball, by the redirect model (normal damping ``d``: the ball keeps
+``(1 + d) u - d v`` of an incoming ``v`` against a face giving way at ``u``), following the face at
+``follow_speed``. ``SETTLE``: the ball is near and not coming (after the contact, or a slow
+pass): chase it, arriving at its kicker-side point with the ball's own velocity, at most
+``settle_speed`` faster than the ball, until it lies at the kicker face.
 ``WAIT``: a ball at rest far away or not coming: face it and hold. ``RECEIVED`` (done): the
 ball is at the kicker face and moves with the robot (relative speed below ``received_speed``).
 The dribbler is commanded on throughout, for robots and simulators that have one.
@@ -27,7 +30,7 @@ from ...motion.interception import earliest_interception
 from ...world.prediction import path as predicted_path
 from ...world.state import WorldState
 from .base import SkillContext, SkillOutput, as_tuple, command, find_robot, stop
-from .motion_step import drive_to
+from .motion_step import drive_to, local_to_world
 
 
 class ReceiveState(enum.Enum):
@@ -42,8 +45,8 @@ class ReceiveParams:
     """Parameters of receiving. SI units."""
 
     moving_speed: float = 0.2  #: [m/s] a ball faster than this is "coming" if it heads to the robot
-    cushion_time: float = 0.12  #: [s] give way this long before contact
-    cushion_fraction: float = 0.5  #: [1] ... at this fraction of the ball's speed
+    cushion_time: float = 0.25  #: [s] give way this long before contact
+    follow_speed: float = 0.1  #: [m/s] the ball's speed after the contact, following the face
     received_speed: float = 0.3  #: [m/s] ball-robot relative speed below which the ball is received
     received_gap: float = 0.03  #: [m] ball surface within this of the kicker face
     dribbler: float = 1.0  #: [1] dribbler power while receiving
@@ -52,12 +55,12 @@ class ReceiveParams:
     settle_speed: float = 0.25  #: [m/s] closing-in speed while settling
 
     def __post_init__(self) -> None:
-        for key in ("moving_speed", "cushion_time", "received_speed", "received_gap", "horizon", "settle_distance",
+        for key in ("moving_speed", "cushion_time", "follow_speed", "received_speed", "received_gap", "horizon", "settle_distance",
                     "settle_speed"):
             v = getattr(self, key)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
                 raise ConfigError(f"receive {key} must be a finite number > 0, got {v!r}")
-        for key in ("cushion_fraction", "dribbler"):
+        for key in ("dribbler",):
             v = getattr(self, key)
             if not (isinstance(v, (int, float)) and 0 <= v <= 1):
                 raise ConfigError(f"receive {key} must be in [0, 1], got {v!r}")
@@ -88,16 +91,20 @@ class Receive:
             return SkillOutput(command(ctx, robot_id, dribbler=p.dribbler), [], True, self.state.value)
         coming = ball.speed > p.moving_speed and float(rel @ ball.vel) < 0
         shapes: list = []
-        if not coming and dist < p.settle_distance + ctx.contact_offset and (
-                ball.speed < p.moving_speed or self.state is ReceiveState.SETTLE):
-            # SETTLE: bring the kicker face to the ball, slowly
+        if not coming and dist < p.settle_distance + ctx.contact_offset:
+            # SETTLE: bring the kicker face to the ball, meeting it with the ball's own velocity
             self.state = ReceiveState.SETTLE
             u = rel / max(dist, 1e-9)
             touch = np.asarray(ball.pos) - ctx.contact_offset * u
-            vel = drive_to(ctx, robot, touch, face_ball, world, robot_id)
-            speed = math.hypot(vel[0], vel[1])
-            if speed > p.settle_speed:
-                vel = (vel[0] * p.settle_speed / speed, vel[1] * p.settle_speed / speed, vel[2])
+            bv = np.asarray(ball.vel, dtype=float)
+            vel = drive_to(ctx, robot, touch, face_ball, world, robot_id, final_vel=bv)
+            world_v = local_to_world(robot.theta, vel[0], vel[1])
+            extra = world_v - bv  # what the robot closes in with, relative to the ball
+            closing = math.hypot(extra[0], extra[1])
+            if closing > p.settle_speed:
+                world_v = bv + extra * (p.settle_speed / closing)
+                c, s_ = math.cos(robot.theta), math.sin(robot.theta)
+                vel = (c * world_v[0] + s_ * world_v[1], -s_ * world_v[0] + c * world_v[1], vel[2])
             shapes.append(dbg.Point(as_tuple(touch), "#ff0000", "settle", "pass"))
             return SkillOutput(command(ctx, robot_id, vel, kick_mode=KickMode.ON_CONTACT, dribbler=p.dribbler),
                                shapes, False, self.state.value)
@@ -112,7 +119,9 @@ class Receive:
         heading = math.atan2(-d[1], -d[0])
         final_vel = None
         if icpt.t_ball <= p.cushion_time:
-            final_vel = d * (p.cushion_fraction * ball.speed)
+            damping = ctx.redirect.normal_damping
+            v_in = float(ctx.ball.speed_after_distance(ball.speed, math.hypot(*(np.asarray(icpt.point) - ball.pos))))
+            final_vel = d * min((damping * v_in + p.follow_speed) / (1.0 + damping), ctx.profile.max_speed)
         vel = drive_to(ctx, robot, icpt.robot_point, heading, world, robot_id, final_vel=final_vel)
         shapes += [dbg.Path(tuple(as_tuple(q) for q in predicted_path(ball, ctx.ball, icpt.t_ball + 0.2, 12)),
                             "#ff8800", "predicted ball path", "pass"),

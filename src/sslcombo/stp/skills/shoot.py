@@ -56,11 +56,10 @@ class Shoot:
             pts += [r.pos for r in world.ours if r.robot_id != robot_id]
         return np.asarray(pts, dtype=float).reshape(-1, 2)
 
-    def tick(self, world: WorldState, robot_id: int) -> SkillOutput:
+    def aim(self, world: WorldState, robot_id: int) -> np.ndarray:
+        """[m] the aim point from the ball now (``choice`` updated): the middle of the widest open
+        goal interval, or the previous aim while it stays inside an open interval."""
         ctx, p = self.ctx, self.params
-        robot = find_robot(world, robot_id)
-        if robot is None:
-            return stop(ctx, robot_id, "robot not seen")
         ball = np.asarray(world.ball.pos, dtype=float)
         choice = best_shot(world.field, ball, self._obstacles(world, robot_id), ctx.profile.radius + ctx.ball.radius,
                            p.post_margin)
@@ -73,6 +72,16 @@ class Shoot:
                     aim = self._aim
                     break
         self._aim = aim
+        return aim
+
+    def tick(self, world: WorldState, robot_id: int) -> SkillOutput:
+        ctx, p = self.ctx, self.params
+        robot = find_robot(world, robot_id)
+        if robot is None:
+            return stop(ctx, robot_id, "robot not seen")
+        ball = np.asarray(world.ball.pos, dtype=float)
+        aim = self.aim(world, robot_id)
+        choice = self.choice
         out = self.kicker.tick(world, robot_id, aim, kick_speed=p.kick_speed or ctx.profile.max_kick_speed)
         shapes = list(out.debug)
         e0, e1 = choice.edges
