@@ -445,3 +445,33 @@ def arrangements_cmd(trials, workers, backend, scheduler, seed, fresh, record, p
                    if a["rate"] is not None else f"B {mode}: no result")
     click.echo(f"wrote {Path(out) / 'study'}/arrangements.json, arrangements.md and arrangements.png")
     _fail_on_errors(doc)
+
+
+@study.command(name="finish-table")
+@_common(2, "Trials per arrangement and finish of C.")
+@click.option("--arrangements", type=click.IntRange(min=1), default=40, show_default=True,
+              help="Random arrangements drawn (Division A and B fields in turn).")
+@click.option("--arrangement-seed", type=click.IntRange(min=0), default=2718, show_default=True,
+              help="Seed of the generator that draws them (not the arrangements study's 1313).")
+@_STUDY_OUT
+@_guard
+def finish_table_cmd(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine,
+                     calibration, ai, vision, adapt, arrangements, arrangement_seed, out):
+    """C's finish table: the one-touch shot against receive-then-shoot on random arrangements, per bin of C's
+    turn; the play chooses C's finish from it (copy study/finish_table.json to src/sslcombo/data/ to ship it)."""
+    import sys
+
+    from .backends import make_backend
+    from .finish_table import finish_table_study, markdown
+
+    opts = _options(trials, workers, backend, scheduler, seed, fresh, record, progress, plant, plants, engine,
+                    calibration, ai, vision, adapt)
+    be = make_backend(opts.backend, opts.workers, opts.scheduler)
+    try:
+        table = finish_table_study(out, opts, arrangements=arrangements, arrangement_seed=arrangement_seed,
+                                   command=" ".join(["sslcombo", *sys.argv[1:]]), backend=be,
+                                   echo=lambda m: click.echo(m, err=True))
+    finally:
+        be.close()
+    click.echo(markdown(table))
+    click.echo(f"wrote {Path(out) / 'study'}/finish_table.json and finish_table.md")

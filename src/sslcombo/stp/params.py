@@ -19,7 +19,7 @@ B_CONTROLS = ("perpendicular", "along-pass-line")
 PASS_TESTS = ("region", "ball-aware", "both")
 SHOT_TESTS = ("geometric", "ball-aware")
 ARRIVAL_MODELS = ("paper", "reachable-disc", "bang-bang")
-C_FINISH = ("one-touch", "receive")
+C_FINISH = ("auto", "one-touch", "receive")
 SELECTORS = ("procedure", "adaptive")
 KICK_AIMS = ("redirect-model", "face-target")
 MEETING_RULES = ("search", "geometric")
@@ -62,7 +62,10 @@ class PlayParams:
     #: path at C's turns, so a small change of the seen direction moved its meeting point far
     #: (docs/adaptation.md, "C's one-touch")
     c_control: str = "along-pass-line"
-    c_finish: str = "one-touch"  #: C's shot: "one-touch" (a direct play at the goal) or "receive", then shoot
+    #: C's shot in the 1-2-3 shoot: "one-touch" (a direct play at the goal), "receive" (then shoot it
+    #: from the kicker), or "auto": the play picks the finish the measured success table predicts
+    #: better (``stp.finish_choice``); the direct pass's C takes "auto" as "one-touch"
+    c_finish: str = "auto"
     #: how B and C aim a kick on a moving ball: "redirect-model" (invert the redirect law, from
     #: where the robot will be at contact) or "face-target" (the paper's: the kicker faces the target)
     kick_aim: str = "redirect-model"

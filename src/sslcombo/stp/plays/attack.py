@@ -26,6 +26,7 @@ from ...errors import StateError
 from ...world.state import WorldState
 from .. import evaluation as ev
 from ..evaluation import POST_MARGIN
+from ..finish_choice import c_turn_deg, choose, shipped_table
 from ..play import Play, PlayStep, Role
 from ..skills.shot_target import best_shot
 from ..tactics.holding import Hold
@@ -134,6 +135,7 @@ class DirectPlay(_Attack):
     def __init__(self, ctx: PlayContext, c_spot, roles: dict | None = None) -> None:
         super().__init__(ctx, roles)
         self.c_spot = np.asarray(c_spot, dtype=float)
+        self.c_finish = "receive" if ctx.params.c_finish == "receive" else "one-touch"
 
     def roles(self) -> tuple[Role, ...]:
         return (Role("A", TimeTo(self.ctx.profile)), Role("C", TimeTo(self.ctx.profile, self.c_spot)))
@@ -162,7 +164,7 @@ class DirectPlay(_Attack):
         c = RedirectCourse(ctx.skill, self.c_spot, self.goal_aim(lambda w: self.c_spot),
                            lambda w: np.asarray(w.ball.pos, dtype=float), p.shot_speed,
                            p.c_control, float(ctx.ball.speed_after_distance(p.pass_speed, _dist(ball0, self.c_spot))),
-                           face_passer=p.c_finish == "receive", **_course_options(p))
+                           face_passer=self.c_finish == "receive", **_course_options(p))
         prepare = PrepareKick(ctx.skill, c.contact_point)
         kick = Pass(ctx.skill, c.contact_point, p.pass_speed)
         self.first_kick = kick
@@ -173,7 +175,7 @@ class DirectPlay(_Attack):
         return [
             PlayStep(StepDirect.SETUP.value, {"A": prepare, "C": pos_c}, ("A", "C"), p.setup_timeout),
             PlayStep(StepDirect.PASS.value, {"A": kick, "C": pos_c}, ("A",), p.kick_timeout),
-        ] + _finish(ctx, StepDirect.SHOOT.value, {"A": hold_a}, ReceiveAndRedirect(c, "shoot"),
+        ] + _finish(ctx, self.c_finish, StepDirect.SHOOT.value, {"A": hold_a}, ReceiveAndRedirect(c, "shoot"),
                     step_timeout(t_ac, p.arrival_slack))
 
 
@@ -188,6 +190,20 @@ class OneTwoThreePlay(_Attack):
         self.b_spot = None if b_spot is None else np.asarray(b_spot, dtype=float)
         self.c_spot = np.asarray(c_spot, dtype=float)
         self.require_safe = require_safe  #: False (a forced play): the best vertex even if its lines fail
+        self.c_finish: str | None = None  #: C's finish, once chosen (``choose_finish``)
+
+    def choose_finish(self, world: WorldState) -> str:
+        """C's finish (``PlayParams.c_finish``; "auto": from the measured table, ``stp.finish_choice``),
+        kept in ``judgement["c_finish"]`` with what it rests on."""
+        if self.c_finish is None:
+            mode = self.ctx.params.c_finish
+            turn = c_turn_deg(self.b_spot, self.c_spot, aim_from(self.ctx, world, self.c_spot, self.ids.get("C")))
+            if mode == "auto":
+                self.c_finish, why = choose(shipped_table(), turn)
+            else:
+                self.c_finish, why = mode, {"c_turn_deg": round(turn, 2), "why": "given"}
+            self.judgement["c_finish"] = {"finish": self.c_finish, **why}
+        return self.c_finish
 
     def roles(self) -> tuple[Role, ...]:
         if self.b_spot is None:
@@ -215,9 +231,11 @@ class OneTwoThreePlay(_Attack):
             self.b_spot = v.pos
             self.judgement["vertex"] = v.to_dict()
             self.why = "B's vertex found"
+            self.choose_finish(world)
             return True
         if not self.require_safe:
             self.why = "B's spot given"
+            self.choose_finish(world)
             return True
         moved = {c_id: self.c_spot, b_id: self.b_spot}
         ab = ev.pass_line_ok(world, ball, self.b_spot, p.pass_speed, ctx.profile, ctx.ball, p, moved=moved,
@@ -238,6 +256,7 @@ class OneTwoThreePlay(_Attack):
             self.why = f"B's pass lines fail the {p.pass_test} test"
             return False
         self.why = "B's pass lines pass"
+        self.choose_finish(world)
         return True
 
     def build_steps(self, world: WorldState, assignment: dict[str, int]) -> list[PlayStep]:
@@ -246,8 +265,8 @@ class OneTwoThreePlay(_Attack):
         arrive_b = float(ctx.ball.speed_after_distance(p.pass_speed, _dist(ball0, self.b_spot)))
         # C's course: the ball comes from B's spot at about B's kick speed (docs/plays.md)
         c = RedirectCourse(ctx.skill, self.c_spot, self.goal_aim(lambda w: self.c_spot), lambda w: self.b_spot,
-                           p.shot_speed, p.c_control, max(p.redirect_speed, 0.5), face_passer=p.c_finish == "receive",
-                           **_course_options(p))
+                           p.shot_speed, p.c_control, max(p.redirect_speed, 0.5),
+                           face_passer=self.choose_finish(world) == "receive", **_course_options(p))
         b = RedirectCourse(ctx.skill, self.b_spot, Every(c.contact_point, AIM_REFRESH),
                            lambda w: np.asarray(w.ball.pos, dtype=float), p.redirect_speed, p.b_control, arrive_b,
                            **_course_options(p))
@@ -265,8 +284,8 @@ class OneTwoThreePlay(_Attack):
             PlayStep(Step123.PASS.value, {"A": kick, "B": pos_b, "C": pos_c}, ("A",), p.kick_timeout),
             PlayStep(Step123.REDIRECT.value, {"A": hold_a, "B": ReceiveAndRedirect(b), "C": pos_c}, ("B",),
                      step_timeout(t_ab, p.arrival_slack)),
-        ] + _finish(ctx, Step123.SHOOT.value, {"A": hold_a, "B": hold_b}, ReceiveAndRedirect(c, "shoot"),
-                    step_timeout(t_bc, p.arrival_slack))
+        ] + _finish(ctx, self.c_finish, Step123.SHOOT.value, {"A": hold_a, "B": hold_b},
+                    ReceiveAndRedirect(c, "shoot"), step_timeout(t_bc, p.arrival_slack))
 
 
 def aim_from(ctx: PlayContext, world: WorldState, spot, shooter_id: int | None) -> np.ndarray:
@@ -275,10 +294,10 @@ def aim_from(ctx: PlayContext, world: WorldState, spot, shooter_id: int | None) 
     return ev.shoot_line(world, spot, shooter_id, ctx.profile, ctx.ball, geometric).target
 
 
-def _finish(ctx: PlayContext, name: str, others: dict, one_touch: ReceiveAndRedirect,
+def _finish(ctx: PlayContext, finish: str, name: str, others: dict, one_touch: ReceiveAndRedirect,
             timeout: float) -> list[PlayStep]:
-    """C's last step(s): the one-touch shot, or (``c_finish="receive"``) receive, then shoot."""
-    if ctx.params.c_finish == "one-touch":
+    """C's last step(s): the one-touch shot, or (``finish="receive"``) receive, then shoot from the kicker."""
+    if finish == "one-touch":
         return [PlayStep(name, {**others, "C": one_touch}, ("C",), timeout)]
     return [PlayStep("receive", {**others, "C": Receive(ctx.skill)}, ("C",), timeout),
             PlayStep(name, {**others, "C": PivotShoot(ctx.skill, ctx.params.shot_speed)}, ("C",),
