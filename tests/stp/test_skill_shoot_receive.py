@@ -2,7 +2,10 @@
 
 Stated figures: every shot from 0.9-1.5 m with a stationary keeper scores within 5 s of
 start; every received pass (2 m, arriving at 1 m/s) ends RECEIVED with the ball within 3 cm of
-the kicker face and slower than 0.3 m/s.
+the kicker face and slower than 0.3 m/s; a pass arriving at 1.8 m/s from the side of the goal,
+received and then shot with ``PivotShot`` (turning about 150 deg round the ball), scores, the ball
+never at rest away from the kicker face (the referee's "held", 3 cm) for the referee's
+``STOP_TIME`` in between.
 """
 
 import json
@@ -13,8 +16,10 @@ import pytest
 
 from sslcombo.errors import ConfigError, InputError
 from sslcombo.frames import RobotCommand
+from sslcombo.runner.outcome import HELD_REACH, STOP_SPEED, STOP_TIME
 from sslcombo.stp.skills import (MoveToPose, PassToPoint, Receive, Redirect, RedirectParams, Shoot,
                                  SkillContext)
+from sslcombo.stp.skills.pivot_shot import PivotParams, PivotShot
 
 
 @pytest.mark.parametrize("seed", range(3))
@@ -59,6 +64,38 @@ def test_receive_stops_a_pass_at_the_kicker(skill_loop, seed):
     rb = tr.robots[("blue", 1)]
     gap = np.linalg.norm(tr.ball_pos - rb.pos) - loop.ctx.contact_offset
     assert gap < 0.03 and np.hypot(*(tr.ball_vel - rb.vel)) < 0.3
+
+
+def test_receive_then_pivot_shot_scores_holding_the_ball(skill_loop):
+    loop = skill_loop.build({0: (0.3, 1.2, 0.0), 1: (1.2, 0.2, 2.0)}, {0: (2.3, 0.0, math.pi)}, ball=(0.5, 1.1),
+                            seed=4)
+    passer, receiver, shot = PassToPoint(loop.ctx), Receive(loop.ctx), PivotShot(loop.ctx, 4.0)
+    passed, received, away, alone_since = False, False, None, None
+    for k in range(900):
+        w = loop.world
+        cmd_a = RobotCommand("blue", 0)
+        if not passed:
+            out_a = passer.tick(w, 0, np.array([1.15, 0.28]), arrival_speed=1.8)
+            passed, cmd_a = out_a.done, out_a.command
+        out_b = shot.tick(w, 1) if received else receiver.tick(w, 1)
+        received = received or out_b.status == "received"
+        loop.step([cmd_a, out_b.command, RobotCommand("yellow", 0)])
+        tr = loop.truths[-1]
+        rb = tr.robots[("blue", 1)]
+        if received and away is None:
+            rest = np.asarray(rb.pos) + (loop.ctx.contact_offset) * np.array([math.cos(rb.theta), math.sin(rb.theta)])
+            alone = np.hypot(*tr.ball_vel) < STOP_SPEED and np.hypot(*(tr.ball_pos - rest)) >= HELD_REACH
+            alone_since = (alone_since if alone_since is not None else tr.time) if alone else None
+            assert alone_since is None or tr.time - alone_since < STOP_TIME, f"ball left alone at {tr.time:.2f} s"
+        if shot.state.value == "kicked":
+            away = k
+        if any(e.kind in ("goal", "out") for e in loop.events):
+            break
+    assert received and away is not None
+    goals = [e for e in loop.events if e.kind == "goal"]
+    assert goals and goals[0].team == "blue", [e.kind for e in loop.events]
+    with pytest.raises(ConfigError, match="gap"):
+        PivotParams(gap=0.0)
 
 
 def test_debug_shapes_are_data_and_unseen_robots_stand_still(skill_loop):

@@ -6,8 +6,9 @@ incoming ball, its kicker armed with a zero-speed kick (``ON_CONTACT``, speed 0:
 keeps only the redirect model's damped normal component -- the ball sensor acting as a
 damper); in the last ``cushion_time`` before contact it gives way along the ball's direction
 at the speed that leaves the ball, by the redirect model (normal damping ``d``: the ball keeps
-``(1 + d) u - d v`` of an incoming ``v`` against a face giving way at ``u``), following the face at
-``follow_speed``. ``SETTLE``: the ball is near and not coming (after the contact, or a slow
+``(1 + d) u - d v`` of an incoming ``v`` against a face giving way at ``u``), rolling back from the
+face at ``rebound_speed`` (a ball that stopped dead while the robot still gives way would lie
+alone; one that rolls back slowly is met again at once, whatever the true damping). ``SETTLE``: the ball is near and not coming (after the contact, or a slow
 pass): chase it, arriving at its kicker-side point with the ball's own velocity, at most
 ``settle_speed`` faster than the ball, until it lies at the kicker face.
 ``WAIT``: a ball at rest far away or not coming: face it and hold. ``RECEIVED`` (done): the
@@ -46,7 +47,7 @@ class ReceiveParams:
 
     moving_speed: float = 0.2  #: [m/s] a ball faster than this is "coming" if it heads to the robot
     cushion_time: float = 0.25  #: [s] give way this long before contact
-    follow_speed: float = 0.1  #: [m/s] the ball's speed after the contact, following the face
+    rebound_speed: float = 0.2  #: [m/s] the ball's speed back from the face after the contact
     received_speed: float = 0.3  #: [m/s] ball-robot relative speed below which the ball is received
     received_gap: float = 0.03  #: [m] ball surface within this of the kicker face
     dribbler: float = 1.0  #: [1] dribbler power while receiving
@@ -55,7 +56,7 @@ class ReceiveParams:
     settle_speed: float = 0.25  #: [m/s] closing-in speed while settling
 
     def __post_init__(self) -> None:
-        for key in ("moving_speed", "cushion_time", "follow_speed", "received_speed", "received_gap", "horizon", "settle_distance",
+        for key in ("moving_speed", "cushion_time", "rebound_speed", "received_speed", "received_gap", "horizon", "settle_distance",
                     "settle_speed"):
             v = getattr(self, key)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
@@ -121,7 +122,7 @@ class Receive:
         if icpt.t_ball <= p.cushion_time:
             damping = ctx.redirect.normal_damping
             v_in = float(ctx.ball.speed_after_distance(ball.speed, math.hypot(*(np.asarray(icpt.point) - ball.pos))))
-            final_vel = d * min((damping * v_in + p.follow_speed) / (1.0 + damping), ctx.profile.max_speed)
+            final_vel = d * min(max(damping * v_in - p.rebound_speed, 0.0) / (1.0 + damping), ctx.profile.max_speed)
         vel = drive_to(ctx, robot, icpt.robot_point, heading, world, robot_id, final_vel=final_vel)
         shapes += [dbg.Path(tuple(as_tuple(q) for q in predicted_path(ball, ctx.ball, icpt.t_ball + 0.2, 12)),
                             "#ff8800", "predicted ball path", "pass"),
