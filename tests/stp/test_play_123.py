@@ -41,6 +41,27 @@ def test_the_123_shoot_scores_against_a_stationary_goalkeeper():
         if f["play"] == "123" and (not steps or steps[-1] != f["step"]):
             steps.append(f["step"])
     assert steps == ["setup", "pass", "redirect", "shoot"]
+    assert results[0].metrics["decisions"][0]["c_finish"]["finish"] == "one-touch"  # the paper's play at C's ~90 deg
+
+
+def test_c_receives_then_shoots_where_its_one_touch_turn_is_small():
+    """A ball coming at C from its side (C's turn about 70 deg): the play's finish table picks
+    receive-then-shoot; C receives, turns round the ball and scores."""
+    s = parse({"name": "small-turn", "field": "div-a", "profile": "cmrd2006", "speed_limit": 1.0,
+               "vision": "realistic", "b_control": "perpendicular", "play": "123", "positioning": "fixed",
+               "robots": {"A": {"x": 1.23, "y": -0.69}, "B": {"x": 2.6, "y": 0.09}, "C": {"x": 3.34, "y": -0.89}},
+               "opponents": [{"kind": "stationary-goalie", "x": 5.89, "y": 0.0}],
+               "speeds": {"pass": 2.5, "redirect": 2.5, "shot": 4.0}, "trials": 1, "seed": 0, "jitter": 0.02,
+               "timeout": 8.0})
+    r = run_episode(s, 2, record=True)
+    f = r.metrics["decisions"][0]["c_finish"]
+    assert f["finish"] == "receive" and f["c_turn_deg"] < 85 and f["p_receive"] > f["p_one_touch"], f
+    assert r.outcome == "goal" and r.metrics["scorer"] == "C", (r.outcome, r.failure)
+    steps = []
+    for fr in r.recording["frames"]:
+        if fr["play"] == "123" and (not steps or steps[-1] != fr["step"]):
+            steps.append(fr["step"])
+    assert steps == ["setup", "pass", "redirect", "receive", "shoot"]
 
 
 def test_the_play_places_b_and_c_itself_and_scores():
