@@ -22,11 +22,13 @@ The improvements (``IMPROVEMENTS``), each one of ours that ``paper-2006`` lacks:
   the paper's Eq. 2;
 - ``own-kick-prediction``: the world model predicts the ball through our own armed kickers
   before vision shows the kick (``world.own_kicks``, latency compensation), instead of knowing
-  only what vision has shown (the paper's B "measures the ball with vision").
+  only what vision has shown (the paper's B "measures the ball with vision");
+- ``finish-choice``: C's finish is chosen from the measured finish table (``stp.finish_choice``:
+  receive, then shoot, where that clearly does better at C's turn), instead of always the
+  one-touch shot.
 
 Calibration (``calibration = "auto"``) is the scenario's own setting, not part of an AI: the
-ablation switches it on as one more row. C's finish is the one-touch shot in both AIs (the
-paper's Step 4, and our default), so it is no improvement to switch.
+ablation switches it on as one more row.
 """
 
 from __future__ import annotations
@@ -63,6 +65,7 @@ IMPROVEMENTS = {
     "ball-aware-pass-test": ({"pass_test": "ball-aware"}, None),
     "bang-bang-arrival": ({"region_model": "bang-bang"}, None),
     "own-kick-prediction": ({}, "predict_kicks"),
+    "finish-choice": ({"c_finish": "auto"}, None),
 }
 
 
