@@ -111,3 +111,19 @@ def test_a_tiny_arrangements_study_end_to_end(tmp_path):
     again = arrangements_study(tmp_path, opts, arrangements=1, arrangement_seed=5,
                                echo=lines.append)  # resumed from the journals: no new trial
     assert again["summary"] == doc["summary"]
+
+
+def test_a_tiny_finish_table_study_counts_each_finish_at_the_plays_turn(tmp_path):
+    from sslcombo.experiments.batch import RunOptions
+    from sslcombo.experiments.finish_table import finish_table_study
+    from sslcombo.stp.finish_choice import load_table
+
+    opts = RunOptions(trials=1, workers=2, record=0, progress=False)
+    with pytest.raises(ConfigError, match="arrangements study's own"):
+        finish_table_study(tmp_path, opts, arrangements=1, arrangement_seed=1313)
+    table = finish_table_study(tmp_path, opts, arrangements=1, arrangement_seed=5, command="sslcombo study x")
+    assert load_table(tmp_path / "study" / "finish_table.json") == table
+    assert [sum(table.trials[f]) for f in ("one-touch", "receive")] == [1, 1]
+    assert table.trials["one-touch"] == table.trials["receive"]  # the same arrangement, the same turn bin
+    assert table.made["arrangement_seed"] == 5 and table.made["trials_without_turn"] == 0 and table.made["code"]
+    assert "| C's turn |" in (tmp_path / "study" / "finish_table.md").read_text()
