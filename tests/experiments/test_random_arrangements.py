@@ -118,7 +118,7 @@ def test_a_tiny_finish_table_study_counts_each_finish_at_the_plays_turn(tmp_path
     from sslcombo.experiments.finish_table import finish_table_study
     from sslcombo.stp.finish_choice import load_table
 
-    opts = RunOptions(trials=1, workers=2, record=0, progress=False)
+    opts = RunOptions(trials=1, workers=1, record=0, progress=False)
     with pytest.raises(ConfigError, match="arrangements study's own"):
         finish_table_study(tmp_path, opts, arrangements=1, arrangement_seed=1313)
     table = finish_table_study(tmp_path, opts, arrangements=1, arrangement_seed=5, command="sslcombo study x")
