@@ -272,8 +272,13 @@ def _situation_run_options(f):
               help="Output directory (files go to OUT/success/).")
 @click.option("--fit-only", is_flag=True, default=False,
               help="Fit on those of the trials already in OUT/success/trials-seedS.jsonl; run none.")
+@click.option("--on-policy", "on_policy", type=click.IntRange(min=0), default=0, show_default=True,
+              help="Also this many trials at the search's own choices (random situations, positioning = search, "
+                   "with the model the package ships), into OUT/success/trials-onpolicy-seedP.jsonl.")
+@click.option("--on-policy-seed", type=click.IntRange(min=0), default=None,
+              help="The on-policy trials' seed (must differ from --seed and from the study's).")
 @_guard
-def success_model_cmd(trials, seed, workers, backend, progress, model_out, out, fit_only):
+def success_model_cmd(trials, seed, workers, backend, progress, model_out, out, fit_only, on_policy, on_policy_seed):
     """Fit the success model P(success | features) of the 1-2-3 shoot and the direct pass on our trials.
 
     Runs (or resumes) the trials into OUT/success/trials-seedS.jsonl, fits one logistic regression
@@ -283,7 +288,7 @@ def success_model_cmd(trials, seed, workers, backend, progress, model_out, out, 
     from .success_data import make_model
 
     rep = make_model(out, trials, seed, workers=workers, backend=backend, progress=progress, model_out=model_out,
-                     fit_only=fit_only)
+                     fit_only=fit_only, on_policy=on_policy, on_policy_seed=on_policy_seed)
     for play, r in rep["plays"].items():
         click.echo(f"{play}: {r['trials']} trials ({r['held_out']} held out), held-out Brier {r['brier']:.3f} "
                    f"vs constant rate {r['brier_constant']:.3f}; success rate {100 * r['train_success_rate']:.0f} %")

@@ -59,9 +59,30 @@ def scene_of(cfg: dict) -> tuple[Scene, np.ndarray]:
     return scene, att["A"] + (ours.kicker_offset + ball.radius + BALL_GAP) * u
 
 
-def trial_features(rec: dict) -> tuple[str, np.ndarray, int]:
-    """(play, raw features, 1 for a success) of one journaled trial."""
+def searched_play(rec: dict) -> dict | None:
+    """The search's choice (``Choice.to_dict``) of the play that made a trial's outcome: the last
+    searched play started, unless it ended before its first kick (a re-schedule after it); None
+    if there is none."""
+    last = None
+    for d in rec.get("decisions") or ():
+        if d.get("branch") in PLAY_FEATURES and "search" in d:
+            last = d["search"]
+        elif d.get("branch") == "reschedule":
+            last = None
+    return last
+
+
+def trial_features(rec: dict) -> tuple[str, np.ndarray, int] | None:
+    """(play, raw features, 1 for a success) of one journaled trial. A trial whose team searched
+    (``positioning = "search"``, the on-policy trials) takes the features the search logged when
+    the play started, and is None when no searched play made its outcome."""
     cfg = rec["config"]
+    if cfg.get("positioning") == "search":
+        ch = searched_play(rec)
+        if ch is None:
+            return None
+        feats = ch["features"]
+        return ch["play"], np.array([float(feats[k]) for k in PLAY_FEATURES[ch["play"]]]), int(rec["cls"] == "success")
     scene, a = scene_of(cfg)
     att = cfg["attackers"]
     sp = cfg["speeds"]
@@ -76,10 +97,14 @@ def trial_features(rec: dict) -> tuple[str, np.ndarray, int]:
 
 
 def dataset(records) -> dict:
-    """{play: (X raw (N, F), y (N,), names (N,), defences (N,))}, in the records' order."""
+    """{play: (X raw (N, F), y (N,), names (N,), defences (N,))}, in the records' order (trials
+    without a row, ``trial_features`` None, left out)."""
     rows: dict[str, list] = {p: [] for p in PLAY_FEATURES}
     for r in records:
-        play, f, y = trial_features(r)
+        row = trial_features(r)
+        if row is None:
+            continue
+        play, f, y = row
         rows[play].append((f, y, r["name"], str((r.get("extra") or {}).get("defence", ""))))
     out = {}
     for p, rs in rows.items():
@@ -179,13 +204,32 @@ def _scores(p: np.ndarray, y: np.ndarray, base: float) -> dict:
             "log_loss": log_loss(p, y), "log_loss_constant": log_loss(np.full(y.size, base), y)}
 
 
-def fit_play(play: str, X: np.ndarray, y: np.ndarray, defence=None, holdout: float = HOLDOUT) -> tuple[PlayMix, dict]:
-    """Fit one play on the first (1 - holdout) trials, one component per defence (``defence``: the
-    trials' defence labels; None: one component), weighted by each defence's share of them; score
-    the rest with the mixture (what the AI predicts, not knowing the defence) and each component
-    on its own defence's held-out trials."""
+def held_out(sources, holdout: float = HOLDOUT) -> np.ndarray:
+    """The held-out mask: the last ``holdout`` share (by order) of each source's trials."""
+    sources = np.asarray(sources)
+    test = np.zeros(sources.size, dtype=bool)
+    for s in set(sources.tolist()):
+        idx = np.flatnonzero(sources == s)
+        k = int(round(holdout * idx.size))
+        if k:
+            test[idx[-k:]] = True
+    return test
+
+
+def fit_play(play: str, X: np.ndarray, y: np.ndarray, defence=None, holdout: float = HOLDOUT,
+             sources=None) -> tuple[PlayMix, dict]:
+    """Fit one play on the first (1 - holdout) trials of each source (``sources``: a label per
+    trial, e.g. random placements and on-policy trials; None: one source), one component per
+    defence (``defence``: the trials' defence labels; None: one component), weighted by each
+    defence's share of them; score the rest with the mixture (what the AI predicts, not knowing
+    the defence) and each component on its own defence's held-out trials."""
     n = X.shape[0]
-    n_test = int(round(holdout * n))
+    test = held_out(np.zeros(n, dtype=int) if sources is None else sources, holdout)
+    order = np.concatenate([np.flatnonzero(~test), np.flatnonzero(test)])  # training trials first
+    X, y = X[order], y[order]
+    defence = None if defence is None else np.asarray(defence)[order]
+    sources = None if sources is None else np.asarray(sources)[order]
+    n_test = int(test.sum())
     n_train = n - n_test
     if n_train < 20 or n_test < 10:
         raise ConfigError(f"success model ({play}): {n} trials are too few (need >= 20 to fit and >= 10 held out)")
@@ -213,6 +257,9 @@ def fit_play(play: str, X: np.ndarray, y: np.ndarray, defence=None, holdout: flo
             infos[lab or "all"].update(_scores(c.predict(X_test[m]), y_test[m], infos[lab or "all"]["train_success_rate"]))
     report = {
         "trials": n, "train": n_train, "held_out": n_test,
+        "sources": None if sources is None else {str(k): {"train": int((sources[:n_train] == k).sum()),
+                                                          "held_out": int((sources[n_train:] == k).sum())}
+                                                 for k in sorted(set(sources.tolist()))},
         "train_success_rate": base, "held_out_success_rate": float(y_test.mean()),
         **_scores(p_test, y_test, base), "reliability": reliability(p_test, y_test),
         "mixture": {lab or "all": float(w) for lab, w in zip(labels, weights)}, "components": infos,
@@ -228,8 +275,8 @@ def fit(records, holdout: float = HOLDOUT, meta: dict | None = None) -> tuple[Su
     for play in PLAY_FEATURES:
         if play not in data:
             raise ConfigError(f"no trials of the play {play!r} to fit the success model on")
-        X, y, _, defence = data[play]
-        plays[play], reports[play] = fit_play(play, X, y, defence, holdout)
+        X, y, names, defence = data[play]
+        plays[play], reports[play] = fit_play(play, X, y, defence, holdout, [nm.split("-")[0] for nm in names])
     m = {**(meta or {}), "held_out": {k: {kk: v for kk, v in r.items() if kk != "components"}
                                       for k, r in reports.items()}}
     return SuccessModel(plays, m), reports

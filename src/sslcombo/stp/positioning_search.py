@@ -11,7 +11,9 @@ C's spot, A's and B's kick speeds) and the best direct pass (C's spot, A's kick 
   (with the direct passes: every C spot at every pass speed) have been rated in full;
 - rules as constraints: inside the field by ``field_margin``, out of both defence areas, clear of
   every other robot, legs between ``PlayParams.min_pass`` and ``max_pass``, each robot able to
-  reach its spot within ``travel_budget`` (the trapezoid time from rest with the robot profile),
+  reach its spot within ``travel_budget`` (the trapezoid time from rest with the robot profile;
+  a set-up passes what is left of it since it began, so that spots re-searched every frame cannot
+  drift out of reach of the set-up's time limit), no opponent on either pass (``opponent_clear``),
   C within ``max_shot`` of the goal (inside the model's training data), our own robots off
   the ball's path by ``min_clear``, and the ball reaching B and C before it stops; the model
   itself holds each feature inside the range of its training data (no extrapolation);
@@ -65,6 +67,14 @@ class SearchParams:
     #: [m] our own robots keep this far from the ball's path (``own_clearance``: C off A->B, A off
     #: B->C, A and B off C's shot): a robot radius plus the ball's plus a margin for aim errors
     min_clear: float = 0.25
+    #: [m] beyond an opponent's radius plus the ball's, every opponent keeps this far from both
+    #: passes: a robot standing on a pass stops the ball where it stands. The model cannot see
+    #: this: its training trials never have a still robot on a line (``check_lines_clear``), so
+    #: it is a rule of the search, as the model's domain
+    opponent_clear: float = 0.05
+    #: [s] the least travel budget once the set-up's deadline (``step``'s ``budget``) has nearly
+    #: run out: small corrections of the spots stay allowed
+    min_budget: float = 0.5
 
     def __post_init__(self) -> None:
         for k in ("candidates", "b_spots", "c_spots", "batches"):
@@ -80,7 +90,7 @@ class SearchParams:
             v = getattr(self, k)
             if not v or not all(isinstance(s, (int, float)) and math.isfinite(s) and s > 0 for s in v):
                 raise ConfigError(f"search parameter {k} must be positive speeds [m/s], got {v!r}")
-        for k in ("hysteresis", "field_margin", "clearance", "c_behind", "min_clear"):
+        for k in ("hysteresis", "field_margin", "clearance", "c_behind", "min_clear", "opponent_clear", "min_budget"):
             v = getattr(self, k)
             if not (math.isfinite(v) and v >= 0):
                 raise ConfigError(f"search parameter {k} must be a finite number >= 0, got {v!r}")
@@ -132,6 +142,7 @@ class PositioningSearch:
         self._yield = 1.0  #: share of the drawn 1-2-3 pairs that were rated in full, last frame
         self._grids: dict = {}  #: the direct passes' index arrays, by (C spots, speeds, incumbent)
         self._scene = None  #: (ids of the field, ball and profiles, the scene built from them)
+        self._block = 0.0  #: [m] how far opponents keep from the passes (set each frame)
         #: the pass speeds, and one slot for the direct pass's incumbent's
         self._direct_speeds = np.append(np.asarray(search.pass_speeds, dtype=float), 0.0)
         self._speeds_123 = (self._direct_speeds.copy(), np.append(np.asarray(search.redirect_speeds, dtype=float), 0.0))
@@ -153,26 +164,30 @@ class PositioningSearch:
             pts[0] = around
         return pts
 
-    def _allowed(self, field, spots, start, others, profile: RobotProfile, centre, r_lo, r_hi) -> np.ndarray:
+    def _allowed(self, field, spots, start, others, profile: RobotProfile, centre, r_lo, r_hi,
+                 budget: float) -> np.ndarray:
         """The rules of each spot (``_spot_rules``) for a robot now at ``start``."""
         sp = self.search
         ok = np.empty(spots.shape[0], dtype=np.bool_)
         spot_rules(spots, np.asarray(start, dtype=float), others, self._scene[1].area, profile.radius + sp.field_margin,
                     (2 * profile.radius + sp.clearance) ** 2, profile.acceleration, profile.max_speed,
-                    sp.travel_budget, np.asarray(centre, dtype=float), float(r_lo), float(r_hi), ok)
+                    budget, np.asarray(centre, dtype=float), float(r_lo), float(r_hi), ok)
         return ok
 
     # -- one frame --------------------------------------------------------------------------
     def step(self, field, ball_pos, b_pos, c_pos, others, opponents, profile: RobotProfile, ball: TwoPhaseBall,
-             opponent_profile: RobotProfile | None = None, *, plays=("123", "direct-pass")) -> dict:
+             opponent_profile: RobotProfile | None = None, *, plays=("123", "direct-pass"),
+             budget: float | None = None) -> dict:
         """The best choice of each play in ``plays`` this frame ({play: Choice or None}).
 
         ``ball_pos``: where A kicks from; ``b_pos``, ``c_pos``: where B and C are now (their spots
         must be reachable from there; ``b_pos`` None: no B, no 1-2-3 shoot); ``others``: every
         robot but B and C (ours, A included, and theirs) that a spot must keep clear of;
-        ``opponents``: the opponents' positions (the model's defenders).
+        ``opponents``: the opponents' positions (the model's defenders). ``budget`` [s]: the time
+        B and C have left to reach their spots (default ``travel_budget``; at least ``min_budget``).
         """
         sp = self.search
+        budget = sp.travel_budget if budget is None else max(min(float(budget), sp.travel_budget), sp.min_budget)
         a = np.asarray(ball_pos, dtype=float)
         key = (id(field), id(ball), id(opponent_profile), id(profile))
         if self._scene is None or self._scene[0] != key:  # the parts of the scene that stay from frame to frame
@@ -189,7 +204,8 @@ class PositioningSearch:
         with_b = "123" in plays and b_pos is not None
         B = self._spots(sp.b_spots, ((-hl, -hw), (hl, hw)), inc.b if inc is not None else None) if with_b else C[:0]
         others = np.ascontiguousarray(np.asarray(others, dtype=float).reshape(-1, 2))
-        ok_c = self._allowed(field, C, c_pos, others, profile, field.their_goal, 0.0, sp.max_shot)
+        ok_c = self._allowed(field, C, c_pos, others, profile, field.their_goal, 0.0, sp.max_shot, budget)
+        self._block = scene.rob[0] + sp.opponent_clear
         shots = shot_terms(scene, C)
         out = {}
         rated = 0
@@ -197,7 +213,7 @@ class PositioningSearch:
             out["direct-pass"] = self._direct(scene, a, C, ok_c, shots)
             rated = self._rated_direct
         if with_b:
-            ok_b = self._allowed(field, B, b_pos, others, profile, a, *self._legs())  # the first leg: B's spot only
+            ok_b = self._allowed(field, B, b_pos, others, profile, a, *self._legs(), budget)  # the first leg: B's only
             out["123"] = self._one_two_three(scene, a, B, ok_b, C, ok_c, shots, max(sp.candidates - rated, 1))
         return out
 
@@ -227,7 +243,7 @@ class PositioningSearch:
             VP[n_v] = inc.pass_speed
             ic[-1] = 0 if (C[0, 0] == inc.c[0] and C[0, 1] == inc.c[1]) else n_c - 1
         P, F, rated = rate_direct(scene, a, C, ic, ivp, VP, model=self.model.plays["direct-pass"], ok_c=ok_c,
-                                  legs=self._legs(), shots=shots, arrive=True)
+                                  legs=self._legs(), shots=shots, arrive=True, block=self._block)
         self._rated_direct = rated
         incumbent = None
         if inc is not None and P[-1] >= 0:
@@ -268,7 +284,8 @@ class PositioningSearch:
             if inc is not None and not batches:  # the incumbent, rated exactly on this frame's world
                 ib[0], ic[0], ivp[0] = 0, 0, ip_inc
             P, F, k_rated = rate_123(scene, a, B, C, ib, ic, ivp, empty, VP, VR, model=model, ok_b=ok_b, ok_c=ok_c,
-                                     legs=self._legs(), min_clear=sp.min_clear, shots=shots, arrive=True)
+                                     legs=self._legs(), min_clear=sp.min_clear, shots=shots, arrive=True,
+                                     block=self._block)
             batches.append((P, F, ib, ic, ivp))
             rated += k_rated
             # the yield, smoothed over frames: one frame's odd draw does not overshoot the next one

@@ -377,6 +377,16 @@ def _seg_dist2(px, py, sx, sy, ex, ey):
 
 
 @nb.njit(cache=True, fastmath=FAST, error_model="numpy", inline="always")
+def _blocked(opp, block2, sx, sy, ex, ey):
+    """Whether an opponent stands within sqrt(``block2``) of the segment s-e (it would stop the ball
+    where it stands)."""
+    for q in range(opp.shape[0]):
+        if _seg_dist2(opp[q, 0], opp[q, 1], sx, sy, ex, ey) < block2:
+            return True
+    return False
+
+
+@nb.njit(cache=True, fastmath=FAST, error_model="numpy", inline="always")
 def _z_part(row, cols, c, w_raw, w_full, f_lo, f_hi):
     """Component c's logit terms of the columns ``cols`` of a row (clipped features, their squares
     with ``w_full``: the square's weight per column, 0 without one)."""
@@ -406,7 +416,7 @@ def _logistic(row, w_raw, w_sq, sq_idx, w0, f_lo, f_hi, mix):
 
 @nb.njit(cache=True, fastmath=FAST, error_model="numpy")
 def _kernel_123(a, B, C, ib, ic, ivp, ivr, VP, VR, shots, ball, opp, rob, keeper, goal, r_obs, shot_speed, ok_b,
-                ok_c, lo, hi, min_clear, arrive, w_raw, w_sq, sq_idx, w0, f_lo, f_hi, mix, out, P):
+                ok_c, lo, hi, min_clear, block2, arrive, w_raw, w_sq, sq_idx, w0, f_lo, f_hi, mix, out, P):
     """Features (out) and P(success) (P; -1: breaks a rule) per candidate; returns how many were
     rated in full (features and P computed; the own-clearance rule may then still reject them).
 
@@ -433,7 +443,8 @@ def _kernel_123(a, B, C, ib, ic, ivp, ivr, VP, VR, shots, ball, opp, rob, keeper
         lab = math.sqrt((bx - a[0]) ** 2 + (by - a[1]) ** 2)
         lbc = math.sqrt((cx - bx) ** 2 + (cy - by) ** 2)
         base = n * nvr
-        if not (ok_b[i] and ok_c[j] and lo <= lab <= hi and lo <= lbc <= hi):
+        if not (ok_b[i] and ok_c[j] and lo <= lab <= hi and lo <= lbc <= hi) or \
+                _blocked(opp, block2, a[0], a[1], bx, by) or _blocked(opp, block2, bx, by, cx, cy):
             for k in range(nvr):
                 P[base + k] = -1.0
             continue
@@ -502,8 +513,8 @@ def _kernel_123(a, B, C, ib, ic, ivp, ivr, VP, VR, shots, ball, opp, rob, keeper
 
 
 @nb.njit(cache=True, fastmath=FAST, error_model="numpy")
-def _kernel_direct(a, C, ic, ivp, VP, shots, ball, opp, rob, keeper, goal, r_obs, shot_speed, ok_c, lo, hi, arrive,
-                   w_raw, w_sq, sq_idx, w0, f_lo, f_hi, mix, out, P):
+def _kernel_direct(a, C, ic, ivp, VP, shots, ball, opp, rob, keeper, goal, r_obs, shot_speed, ok_c, lo, hi, block2,
+                   arrive, w_raw, w_sq, sq_idx, w0, f_lo, f_hi, mix, out, P):
     tbuf = np.empty(SAMPLES)
     goal_y = 0.5 * (goal[1] + goal[2])
     k0 = 8
@@ -512,7 +523,7 @@ def _kernel_direct(a, C, ic, ivp, VP, shots, ball, opp, rob, keeper, goal, r_obs
         j = ic[n]
         cx, cy = C[j, 0], C[j, 1]
         lac = math.sqrt((cx - a[0]) ** 2 + (cy - a[1]) ** 2)
-        if not (ok_c[j] and lo <= lac <= hi):
+        if not (ok_c[j] and lo <= lac <= hi) or _blocked(opp, block2, a[0], a[1], cx, cy):
             P[n] = -1.0
             continue
         vp = VP[ivp[n]]
@@ -669,7 +680,7 @@ def _weights(model, n_raw: int):
 
 def rate_123(scene: Scene, a, b_spots, c_spots, ib, ic, ivp, ivr, pass_speeds, redirect_speeds, *, model=None,
              ok_b=None, ok_c=None, legs=(0.0, np.inf), min_clear: float = 0.0, shots: np.ndarray | None = None,
-             arrive: bool = False):
+             arrive: bool = False, block: float = 0.0):
     """(P (N,), features (N, len(FEATURES_123)), rated) of N candidates: B at ``b_spots[ib[n]]``, C at
     ``c_spots[ic[n]]``, A's kick ``pass_speeds[ivp[n]]``, B's ``redirect_speeds[ivr[n]]`` [m/s]; with
     an empty ``ivr``, every (ib, ic, ivp) at every redirect speed (N = len(ib) x len(redirect_speeds),
@@ -678,8 +689,9 @@ def rate_123(scene: Scene, a, b_spots, c_spots, ib, ic, ivp, ivr, pass_speeds, r
     ``model``: a ``success_model.PlayModel`` of the 1-2-3 shoot (None: P is 0.5). A candidate whose
     spot is not allowed (``ok_b``/``ok_c`` False) or whose leg lies outside ``legs`` [m] gets
     P = -1 and no features (its row is undefined); one whose ``own_clearance`` is below
-    ``min_clear`` [m] (a teammate in the ball's way) gets P = -1 with its features. ``rated``: how
-    many candidates had their features and P computed."""
+    ``min_clear`` [m] (a teammate in the ball's way) gets P = -1 with its features; so does, without
+    features, one with an opponent within ``block`` [m] of either pass (it stands in the ball's way).
+    ``rated``: how many candidates had their features and P computed."""
     b_spots, c_spots = _pts(b_spots), _pts(c_spots)
     idx = [np.ascontiguousarray(v, dtype=np.int64) for v in (ib, ic, ivp, ivr)]
     redirect_speeds = np.ascontiguousarray(redirect_speeds, dtype=float).reshape(-1)
@@ -693,13 +705,13 @@ def rate_123(scene: Scene, a, b_spots, c_spots, ib, ic, ivp, ivr, pass_speeds, r
                 np.ascontiguousarray(pass_speeds, dtype=float).reshape(-1),
                 redirect_speeds, shots, scene.ball, scene.opp,
                 scene.rob, scene.keeper, scene.goal, scene.r_obs, scene.shot_speed, ok_b, ok_c, float(legs[0]), float(legs[1]),
-                        float(min_clear), bool(arrive),
+                        float(min_clear), float(block) ** 2, bool(arrive),
                         *_weights(model, len(FEATURES_123)), out, P)
     return P, out, int(rated)
 
 
 def rate_direct(scene: Scene, a, c_spots, ic, ivp, pass_speeds, *, model=None, ok_c=None, legs=(0.0, np.inf),
-                shots: np.ndarray | None = None, arrive: bool = False):
+                shots: np.ndarray | None = None, arrive: bool = False, block: float = 0.0):
     """(P (N,), features (N, len(FEATURES_DIRECT)), rated) of N direct passes to ``c_spots[ic[n]]`` at
     ``pass_speeds[ivp[n]]`` (as ``rate_123``)."""
     c_spots = _pts(c_spots)
@@ -713,7 +725,7 @@ def rate_direct(scene: Scene, a, c_spots, ic, ivp, pass_speeds, *, model=None, o
     rated = _kernel_direct(np.asarray(a, dtype=float).reshape(2), c_spots, ic, ivp,
                    np.ascontiguousarray(pass_speeds, dtype=float).reshape(-1), shots, scene.ball, scene.opp, scene.rob,
                            scene.keeper, scene.goal, scene.r_obs, scene.shot_speed, ok_c, float(legs[0]), float(legs[1]),
-                           bool(arrive), *_weights(model, len(FEATURES_DIRECT)), out, P)
+                           float(block) ** 2, bool(arrive), *_weights(model, len(FEATURES_DIRECT)), out, P)
     return P, out, int(rated)
 
 

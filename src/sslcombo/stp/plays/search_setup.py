@@ -55,6 +55,7 @@ class SearchSetupPlay(Play):
         self.termination = Termination(ctx)
         self.choice: Choice | None = None
         self.frames = 0  #: frames searched
+        self.t0: float | None = None  #: [s] when the set-up began (its spots must be reachable by its deadline)
 
     def _others(self, world: WorldState, skip) -> np.ndarray:
         pts = [r.pos for r in world.ours if r.robot_id not in skip] + [r.pos for r in world.theirs]
@@ -67,9 +68,13 @@ class SearchSetupPlay(Play):
         if c is None:
             return self.choice
         opp = np.asarray([r.pos for r in world.theirs], dtype=float).reshape(-1, 2)
+        if self.t0 is None:
+            self.t0 = float(world.time)
+        left = self.search.search.travel_budget - (float(world.time) - self.t0)
         found = self.search.step(world.field, np.asarray(world.ball.pos, dtype=float), None if b is None else b.pos,
                                  c.pos, self._others(world, {self.ids.get("B"), self.ids["C"]}), opp,
-                                 self.ctx.profile, self.ctx.ball, self.ctx.opponent_profile, plays=self.plays)
+                                 self.ctx.profile, self.ctx.ball, self.ctx.opponent_profile, plays=self.plays,
+                                 budget=left)
         best = [ch for ch in found.values() if ch is not None]
         self.frames += 1
         if not best:
