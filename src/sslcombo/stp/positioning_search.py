@@ -45,9 +45,10 @@ class SearchParams:
 
     #: candidates rated in full per frame (1-2-3 shoots and direct passes together): the 1-2-3
     #: shoot's (B, C, speeds) pairs are drawn among the allowed spots in up to ``batches`` batches
-    #: until the count is reached (the first ``first_batch`` x what is missing, then the shortfall)
+    #: until the count is reached (the first ``first_batch`` x what the last yield says is missing,
+    #: then the shortfall); the kernel stops rating at the count, so a generous batch costs only its draw
     candidates: int = 2000
-    first_batch: float = 1.08
+    first_batch: float = 1.5
     batches: int = 3
     b_spots: int = 64  #: B spots drawn per frame (pairs are drawn among them)
     c_spots: int = 64  #: C spots drawn per frame (each also rated for the direct pass, at every pass speed)
@@ -272,7 +273,7 @@ class PositioningSearch:
         if jb.size == 0 or jc.size == 0:
             self.best_123 = None
             return None
-        # the first batch from the last frame's yield (rated / drawn), so that one batch usually does
+        # the first batch from the last frame's yield (rated / looked at), so that one batch nearly always does
         batches, rated = [], 0
         highs = np.array([[jb.size], [jc.size], [nvp]], dtype=float)
         n = int(math.ceil(target / nvr * min(sp.first_batch / max(self._yield, 0.2), 2.5)))
@@ -283,16 +284,16 @@ class PositioningSearch:
             ib, ic, ivp = jb[r[0]], jc[r[1]], r[2]
             if inc is not None and not batches:  # the incumbent, rated exactly on this frame's world
                 ib[0], ic[0], ivp[0] = 0, 0, ip_inc
-            P, F, k_rated = rate_123(scene, a, B, C, ib, ic, ivp, empty, VP, VR, model=model, ok_b=ok_b, ok_c=ok_c,
+            P, F, k_rated, looked = rate_123(scene, a, B, C, ib, ic, ivp, empty, VP, VR, model=model, ok_b=ok_b, ok_c=ok_c,
                                      legs=self._legs(), min_clear=sp.min_clear, shots=shots, arrive=True,
-                                     block=self._block)
+                                     block=self._block, limit=target - rated)
             batches.append((P, F, ib, ic, ivp))
             rated += k_rated
             # the yield, smoothed over frames: one frame's odd draw does not overshoot the next one
-            self._yield = 0.5 * self._yield + 0.5 * max(k_rated / (n * nvr), 0.05)
+            self._yield = 0.5 * self._yield + 0.5 * max(k_rated / (max(looked, 1) * nvr), 0.05)
             if rated >= target or k_rated == 0:
                 break
-            n = int(math.ceil((target - rated) * n / k_rated * 1.1)) + 4  # the shortfall at this batch's yield
+            n = int(math.ceil((target - rated) * looked / k_rated * sp.first_batch)) + 4  # the shortfall at this yield
         incumbent = None
         if inc is not None and batches[0][0][ir_inc] >= 0:
             P0, F0 = batches[0][0], batches[0][1]

@@ -75,6 +75,7 @@ CLEAR_CAP = 1.0  #: [m] own_clearance is clipped to this
 MARGIN_CAP = 1.0  #: [s] margins are clipped to +- this (beyond it a pass is as safe / as lost as it gets)
 SAMPLES = 4  #: points per leg at which the margin is taken, besides the point nearest to each opponent
 _INF = 1e9
+_INT_MAX = 2 ** 62  #: no limit on the candidates rated
 #: fast-math flags without nnan/ninf (as ``analysis``'s kernels)
 FAST = {"nsz", "arcp", "contract", "afn", "reassoc"}
 
@@ -416,9 +417,11 @@ def _logistic(row, w_raw, w_sq, sq_idx, w0, f_lo, f_hi, mix):
 
 @nb.njit(cache=True, fastmath=FAST, error_model="numpy")
 def _kernel_123(a, B, C, ib, ic, ivp, ivr, VP, VR, shots, ball, opp, rob, keeper, goal, r_obs, shot_speed, ok_b,
-                ok_c, lo, hi, min_clear, block2, arrive, w_raw, w_sq, sq_idx, w0, f_lo, f_hi, mix, out, P):
+                ok_c, lo, hi, min_clear, block2, arrive, limit, w_raw, w_sq, sq_idx, w0, f_lo, f_hi, mix, out, P):
     """Features (out) and P(success) (P; -1: breaks a rule) per candidate; returns how many were
     rated in full (features and P computed; the own-clearance rule may then still reject them).
+    Once ``limit`` candidates have been rated the rest get P = -1 unrated (a batch may be drawn
+    larger than needed: the surplus costs nothing); also returns how many pairs were looked at.
 
     Candidate n is B[ib[n]], C[ic[n]], VP[ivp[n]] and VR[ivr[n]], one row each; with ``ivr`` of
     length 0 every pair n is rated at every entry of VR instead (rows n * len(VR) + k), sharing
@@ -438,6 +441,10 @@ def _kernel_123(a, B, C, ib, ic, ivp, ivr, VP, VR, shots, ball, opp, rob, keeper
     # the first leg depends on B's spot and A's kick speed only: one margin per pair of them
     mab = np.full((B.shape[0], VP.shape[0]), np.nan)
     for n in range(ib.shape[0]):
+        if rated >= limit:  # enough: the rest of the batch stays unrated
+            for k in range(n * nvr, ib.shape[0] * nvr):
+                P[k] = -1.0
+            return rated, n
         i, j = ib[n], ic[n]
         bx, by, cx, cy = B[i, 0], B[i, 1], C[j, 0], C[j, 1]
         lab = math.sqrt((bx - a[0]) ** 2 + (by - a[1]) ** 2)
@@ -509,7 +516,7 @@ def _kernel_123(a, B, C, ib, ic, ivp, ivr, VP, VR, shots, ball, opp, rob, keeper
             # the rules on a rated candidate: no teammate in the ball's way, and (``arrive``) the
             # ball reaches B and C before it stops
             P[base + k] = p if clear >= min_clear and not (arrive and t_ab + t_bc >= 10.0) else -1.0
-    return rated
+    return rated, ib.shape[0]
 
 
 @nb.njit(cache=True, fastmath=FAST, error_model="numpy")
@@ -680,7 +687,7 @@ def _weights(model, n_raw: int):
 
 def rate_123(scene: Scene, a, b_spots, c_spots, ib, ic, ivp, ivr, pass_speeds, redirect_speeds, *, model=None,
              ok_b=None, ok_c=None, legs=(0.0, np.inf), min_clear: float = 0.0, shots: np.ndarray | None = None,
-             arrive: bool = False, block: float = 0.0):
+             arrive: bool = False, block: float = 0.0, limit: int | None = None):
     """(P (N,), features (N, len(FEATURES_123)), rated) of N candidates: B at ``b_spots[ib[n]]``, C at
     ``c_spots[ic[n]]``, A's kick ``pass_speeds[ivp[n]]``, B's ``redirect_speeds[ivr[n]]`` [m/s]; with
     an empty ``ivr``, every (ib, ic, ivp) at every redirect speed (N = len(ib) x len(redirect_speeds),
@@ -691,7 +698,9 @@ def rate_123(scene: Scene, a, b_spots, c_spots, ib, ic, ivp, ivr, pass_speeds, r
     P = -1 and no features (its row is undefined); one whose ``own_clearance`` is below
     ``min_clear`` [m] (a teammate in the ball's way) gets P = -1 with its features; so does, without
     features, one with an opponent within ``block`` [m] of either pass (it stands in the ball's way).
-    ``rated``: how many candidates had their features and P computed."""
+    ``rated``: how many candidates had their features and P computed; with ``limit``, pairs stop
+    being rated once at least that many were (the rest get P = -1, unrated), and a fourth value is
+    returned: how many of the (ib, ic, ivp) entries were looked at."""
     b_spots, c_spots = _pts(b_spots), _pts(c_spots)
     idx = [np.ascontiguousarray(v, dtype=np.int64) for v in (ib, ic, ivp, ivr)]
     redirect_speeds = np.ascontiguousarray(redirect_speeds, dtype=float).reshape(-1)
@@ -701,13 +710,13 @@ def rate_123(scene: Scene, a, b_spots, c_spots, ib, ic, ivp, ivr, pass_speeds, r
     ok_c = np.ones(c_spots.shape[0], dtype=np.bool_) if ok_c is None else np.ascontiguousarray(ok_c, dtype=np.bool_)
     out = np.empty((n, len(FEATURES_123)))
     P = np.empty(n)
-    rated = _kernel_123(np.asarray(a, dtype=float).reshape(2), b_spots, c_spots, *idx,
+    rated, looked = _kernel_123(np.asarray(a, dtype=float).reshape(2), b_spots, c_spots, *idx,
                 np.ascontiguousarray(pass_speeds, dtype=float).reshape(-1),
                 redirect_speeds, shots, scene.ball, scene.opp,
                 scene.rob, scene.keeper, scene.goal, scene.r_obs, scene.shot_speed, ok_b, ok_c, float(legs[0]), float(legs[1]),
-                        float(min_clear), float(block) ** 2, bool(arrive),
+                        float(min_clear), float(block) ** 2, bool(arrive), _INT_MAX if limit is None else int(limit),
                         *_weights(model, len(FEATURES_123)), out, P)
-    return P, out, int(rated)
+    return (P, out, int(rated)) if limit is None else (P, out, int(rated), int(looked))
 
 
 def rate_direct(scene: Scene, a, c_spots, ic, ivp, pass_speeds, *, model=None, ok_c=None, legs=(0.0, np.inf),

@@ -96,7 +96,9 @@ class SearchSetupPlay(Play):
             ch = self.choice
             if ch is None:
                 return None
-            return ch.b if role == "B" and ch.b is not None else ch.c
+            if role == "B":  # a direct pass leaves B where it holds (it used to send B onto C's spot)
+                return ch.b if ch.play == "123" else None
+            return ch.c
         return spot
 
     def _first_receiver(self, world: WorldState) -> np.ndarray:
