@@ -131,9 +131,9 @@ def test_model_file_round_trip_and_bad_files(tmp_path):
     assert set(shipped.plays) == set(PLAY_FEATURES)
 
 
-def _step(search, a, b, c, opp, plays=("123", "direct-pass")):
+def _step(search, a, b, c, opp, plays=("123", "direct-pass"), budget=None):
     others = np.vstack([np.asarray(a)[None], opp])
-    return search.step(FIELD, a, b, c, others, opp, PROF, BALL, plays=plays)
+    return search.step(FIELD, a, b, c, others, opp, PROF, BALL, plays=plays, budget=budget)
 
 
 def test_search_respects_the_rules_and_rates_enough_candidates():
@@ -155,6 +155,38 @@ def test_search_respects_the_rules_and_rates_enough_candidates():
     assert 0.0 <= ch.p <= 1.0 and set(ch.features) == set(FEATURES_123)
     assert ch.features["own_clearance"] >= SearchParams().min_clear  # no teammate in the ball's way
     assert np.hypot(*(ch.c - FIELD.their_goal)) <= SearchParams().max_shot
+    block = PROF.radius + BALL.radius + SearchParams().opponent_clear  # no opponent on either pass
+    for p0, p1 in ((a, ch.b), (ch.b, ch.c), (a, dp.c)):
+        assert min(_seg_dist(q, p0, p1) for q in opp) >= block - 1e-9
+    # a set-up's deadline: with 0.6 s left the spots stay within that reach of B and C
+    near = _step(s, a, b, c, opp, budget=0.6)["123"]
+    for spot, start in ((near.b, b), (near.c, c)):
+        assert np.hypot(*(spot - start)) <= 0.5 * PROF.acceleration * 0.6 ** 2 + 1e-9
+
+
+def _seg_dist(p, s, e) -> float:
+    t = float(np.clip(np.dot(p - s, e - s) / np.dot(e - s, e - s), 0.0, 1.0))
+    return float(np.hypot(*(p - (s + t * (e - s)))))
+
+
+def test_kernel_stops_at_its_limit_and_skips_blocked_passes():
+    from sslcombo.stp.success_features import rate_123
+
+    rng = np.random.default_rng(4)
+    B, C = rng.uniform([-2, -1.5], [2, 1.5], (30, 2)), rng.uniform([0.5, -1.5], [2, 1.5], (30, 2))
+    ib, ic, ivp = rng.integers(0, 30, 200), rng.integers(0, 30, 200), rng.integers(0, 4, 200)
+    sc, a, VP, VR = scene([[2.33, 0.05], [1.0, 0.4]]), [-0.5, 0.0], np.array([2.0, 2.5, 3.0, 3.5]), np.array([1.5, 2.5])
+    e = np.zeros(0, np.int64)
+    p_all, f_all, rated = rate_123(sc, a, B, C, ib, ic, ivp, e, VP, VR, model=SAFE.plays["123"])
+    p, f, k, looked = rate_123(sc, a, B, C, ib, ic, ivp, e, VP, VR, model=SAFE.plays["123"], limit=101)
+    assert 101 <= k <= 102 and looked < 200 and np.all(p[2 * looked:] == -1.0)
+    assert np.array_equal(p[:2 * looked], p_all[:2 * looked])  # the same candidates, the rest unrated
+    pb = rate_123(sc, a, B, C, ib, ic, ivp, e, VP, VR, model=SAFE.plays["123"], block=0.3)[0]
+    gone = (pb < 0) & (p_all >= 0)
+    assert gone.any() and np.all(pb[~gone] == p_all[~gone])
+    for n in np.flatnonzero(gone[::2]):  # each dropped pair has an opponent within 0.3 m of a pass
+        legs = ((np.asarray(a), B[ib[n]]), (B[ib[n]], C[ic[n]]))
+        assert min(_seg_dist(q, *leg) for q in sc.opp for leg in legs) < 0.3
 
 
 def test_warm_start_never_loses_and_hysteresis_stops_the_jitter():

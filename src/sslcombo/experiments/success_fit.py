@@ -254,7 +254,9 @@ def fit_play(play: str, X: np.ndarray, y: np.ndarray, defence=None, holdout: flo
         m = defence[n_train:] == lab
         if m.any():
             infos[lab or "all"]["held_out"] = int(m.sum())
-            infos[lab or "all"].update(_scores(c.predict(X_test[m]), y_test[m], infos[lab or "all"]["train_success_rate"]))
+            p_c = c.predict(X_test[m])
+            infos[lab or "all"].update(_scores(p_c, y_test[m], infos[lab or "all"]["train_success_rate"]),
+                                       reliability=reliability(p_c, y_test[m]))
     report = {
         "trials": n, "train": n_train, "held_out": n_test,
         "sources": None if sources is None else {str(k): {"train": int((sources[:n_train] == k).sum()),
@@ -283,7 +285,8 @@ def fit(records, holdout: float = HOLDOUT, meta: dict | None = None) -> tuple[Su
 
 
 def plot_reliability(reports: dict, path, title: str) -> None:
-    """Reliability diagram of the held-out trials, one panel per play."""
+    """Reliability diagram of the held-out trials, one panel per play: the mixture (what the AI
+    predicts, not knowing the defence) and each defence's component on that defence's trials."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -292,12 +295,19 @@ def plot_reliability(reports: dict, path, title: str) -> None:
     fig, axes = plt.subplots(1, len(reports), figsize=(5.2 * len(reports), 4.8), squeeze=False)
     for ax, (play, r) in zip(axes[0], reports.items()):
         ax.plot([0, 1], [0, 1], color="0.6", lw=1, ls="--", label="perfect calibration")
-        for b in r["reliability"]:
-            lo, hi = b["ci95"]
-            ax.errorbar(b["predicted"], b["measured"], yerr=[[b["measured"] - lo], [hi - b["measured"]]],
-                        fmt="o", color="tab:blue", capsize=3)
-            ax.annotate(f"n={b['n']}", (b["predicted"], b["measured"]), textcoords="offset points", xytext=(6, -10),
-                        fontsize=8)
+        series = [("mixture, all held-out trials", r["reliability"], "tab:blue", "o", 0.0)]
+        series += [(f"{lab} component, {lab} trials (Brier {c['brier']:.3f} vs {c['brier_constant']:.3f})",
+                    c["reliability"], colour, mk, dx)
+                   for (lab, c), colour, mk, dx in zip(sorted((r.get("components") or {}).items()),
+                                                        ("tab:green", "tab:red"), ("s", "^"), (0.012, -0.012))
+                   if c.get("reliability")]
+        for label, bins, colour, mk, dx in series:
+            for k, b in enumerate(bins):
+                lo, hi = b["ci95"]
+                ax.errorbar(b["predicted"] + dx, b["measured"], yerr=[[b["measured"] - lo], [hi - b["measured"]]],
+                            fmt=mk, color=colour, capsize=3, label=label if k == 0 else None)
+                ax.annotate(f"{b['n']}", (b["predicted"] + dx, b["measured"]), textcoords="offset points",
+                            xytext=(5, -9), fontsize=7, color=colour)
         ax.axhline(r["train_success_rate"], color="tab:orange", lw=1, label="constant rate (training trials)")
         ax.set_xlim(0, 1)
         ax.set_ylim(-0.02, 1.02)
@@ -306,8 +316,8 @@ def plot_reliability(reports: dict, path, title: str) -> None:
         name = "1-2-3 shoot" if play == "123" else "direct pass"
         ax.set_title(f"{name}: {r['held_out']} held-out trials\nBrier {r['brier']:.3f} "
                      f"(constant rate {r['brier_constant']:.3f})", fontsize=10)
-        ax.legend(loc="upper left", fontsize=8)
-    fig.suptitle(title, fontsize=10)
+        ax.legend(loc="lower right", fontsize=7)
+    fig.suptitle(title + " (numbers: trials per bin)", fontsize=10)
     fig.tight_layout()
     save_figure(fig, path, dpi=110)
     plt.close(fig)
