@@ -197,6 +197,19 @@ def _clip(m):
 
 
 @nb.njit(cache=True, fastmath=FAST, error_model="numpy", inline="always")
+def _margin_bc(bx, by, cx, cy, vr, t_ab, end_bc, tn, ball, opp, rob, tbuf):
+    """The clipped margin of the second leg B->C kicked at ``vr`` at ``t_ab`` (``tn``, ``end_bc``:
+    ``_near_times`` of the leg): the cap when no opponent can matter within the clip range."""
+    t_end = _ball_time(vr, ball[2] * vr, ball[0], ball[1], end_bc)
+    near = False  # can any opponent matter (the bound of _leg_margin_raw)?
+    for q in range(opp.shape[0]):
+        near = near or tn[q] - t_end < t_ab + MARGIN_CAP
+    if not near:
+        return MARGIN_CAP
+    return _clip(_leg_margin_raw(bx, by, cx, cy, vr, ball, opp, rob, tbuf, t_ab - MARGIN_CAP, t_ab + MARGIN_CAP) - t_ab)
+
+
+@nb.njit(cache=True, fastmath=FAST, error_model="numpy", inline="always")
 def _robot_reach(t, acc, vmax):
     """[m] how far a robot gets from rest in ``t`` [s] (acceleration ``acc``, top speed ``vmax``)."""
     if t <= 0.0:
@@ -438,6 +451,10 @@ def _kernel_123(a, B, C, ib, ic, ivp, ivr, VP, VR, shots, ball, opp, rob, keeper
     rated = 0
     every = ivr.shape[0] == 0
     nvr = VR.shape[0] if every else 1
+    kfast = 0  # the fastest redirect speed
+    for k in range(VR.shape[0]):
+        if VR[k] > VR[kfast]:
+            kfast = k
     # the first leg depends on B's spot and A's kick speed only: one margin per pair of them
     mab = np.full((B.shape[0], VP.shape[0]), np.nan)
     for n in range(ib.shape[0]):
@@ -483,6 +500,12 @@ def _kernel_123(a, B, C, ib, ic, ivp, ivr, VP, VR, shots, ball, opp, rob, keeper
         if keeper[0] >= 0.0:
             y1 = _keeper_move(keeper[2], _keeper_target(keeper, goal_y, a[0], a[1], bx, by), t_ab, rob)
             tgt = _keeper_target(keeper, goal_y, bx, by, cx, cy)
+        # the second leg's margin grows with B's kick speed (the ball is sooner at every point of the
+        # same path, the opponents' times stay): lost (clipped low) at the fastest speed, lost at all
+        m_fast, lost = 0.0, False
+        if every and nvr > 1:
+            m_fast = _margin_bc(bx, by, cx, cy, VR[kfast], t_ab, end_bc, tn, ball, opp, rob, tbuf)
+            lost = m_fast <= -MARGIN_CAP
         for k in range(nvr):
             row = out[base + k]
             if k > 0:
@@ -491,12 +514,12 @@ def _kernel_123(a, B, C, ib, ic, ivp, ivr, VP, VR, shots, ball, opp, rob, keeper
             sw_r = ball[2] * vr
             t_bc, row[5] = _ball_time_speed(vr, sw_r, ball[0], ball[1], lbc)
             t_c = min(t_ab + t_bc, 10.0)
-            t_end = _ball_time(vr, sw_r, ball[0], ball[1], end_bc)
-            near = False  # can any opponent matter (the bound of _leg_margin_raw)?
-            for q in range(opp.shape[0]):
-                near = near or tn[q] - t_end < t_ab + MARGIN_CAP
-            row[7] = MARGIN_CAP if not near else _clip(_leg_margin_raw(
-                bx, by, cx, cy, vr, ball, opp, rob, tbuf, t_ab - MARGIN_CAP, t_ab + MARGIN_CAP) - t_ab)
+            if lost:  # lost at the fastest redirect: lost at every slower one
+                row[7] = -MARGIN_CAP
+            elif every and k == kfast:
+                row[7] = m_fast
+            else:
+                row[7] = _margin_bc(bx, by, cx, cy, vr, t_ab, end_bc, tn, ball, opp, rob, tbuf)
             row[9] = _clip(shots[j, 3] - t_c)
             row[11] = t_c
             if keeper[0] >= 0.0:
