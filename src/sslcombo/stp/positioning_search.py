@@ -76,6 +76,10 @@ class SearchParams:
     #: [s] the least travel budget once the set-up's deadline (``step``'s ``budget``) has nearly
     #: run out: small corrections of the spots stay allowed
     min_budget: float = 0.5
+    #: [m] the incumbent keeps its place while no opponent comes nearer to its passes than
+    #: ``opponent_clear`` less this: a maximiser picks passes at the rule's edge, where the
+    #: opponents' vision noise would drop and re-admit them frame after frame
+    rule_grace: float = 0.03
 
     def __post_init__(self) -> None:
         for k in ("candidates", "b_spots", "c_spots", "batches"):
@@ -91,7 +95,8 @@ class SearchParams:
             v = getattr(self, k)
             if not v or not all(isinstance(s, (int, float)) and math.isfinite(s) and s > 0 for s in v):
                 raise ConfigError(f"search parameter {k} must be positive speeds [m/s], got {v!r}")
-        for k in ("hysteresis", "field_margin", "clearance", "c_behind", "min_clear", "opponent_clear", "min_budget"):
+        for k in ("hysteresis", "field_margin", "clearance", "c_behind", "min_clear", "opponent_clear", "min_budget",
+                  "rule_grace"):
             v = getattr(self, k)
             if not (math.isfinite(v) and v >= 0):
                 raise ConfigError(f"search parameter {k} must be a finite number >= 0, got {v!r}")
@@ -247,6 +252,11 @@ class PositioningSearch:
                                   legs=self._legs(), shots=shots, arrive=True, block=self._block)
         self._rated_direct = rated
         incumbent = None
+        if inc is not None and P[-1] < 0:  # dropped: again with the pass rule's grace (vision noise)
+            p1, f1, _ = rate_direct(scene, a, C, ic[-1:], ivp[-1:], VP, model=self.model.plays["direct-pass"],
+                                    ok_c=ok_c, legs=self._legs(), shots=shots, arrive=True,
+                                    block=self._block - sp.rule_grace)
+            P[-1], F[-1] = p1[0], f1[0]
         if inc is not None and P[-1] >= 0:
             incumbent = Choice("direct-pass", C[ic[-1]].copy(), float(VP[-1]), float(P[-1]),
                                features=dict(zip(FEATURES_DIRECT, F[-1])), rated=rated)
@@ -295,8 +305,14 @@ class PositioningSearch:
                 break
             n = int(math.ceil((target - rated) * looked / k_rated * sp.first_batch)) + 4  # the shortfall at this yield
         incumbent = None
-        if inc is not None and batches[0][0][ir_inc] >= 0:
-            P0, F0 = batches[0][0], batches[0][1]
+        P0, F0 = batches[0][0], batches[0][1]
+        if inc is not None and P0[ir_inc] < 0:  # dropped: again with the pass rule's grace (vision noise)
+            one = np.zeros(1, dtype=np.int64)
+            p1, f1, _ = rate_123(scene, a, B, C, one, one, one + ip_inc, one + ir_inc, VP, VR, model=model,
+                                 ok_b=ok_b, ok_c=ok_c, legs=self._legs(), min_clear=sp.min_clear, shots=shots,
+                                 arrive=True, block=self._block - sp.rule_grace)
+            P0[ir_inc], F0[ir_inc] = p1[0], f1[0]
+        if inc is not None and P0[ir_inc] >= 0:
             incumbent = Choice("123", C[0].copy(), float(VP[ip_inc]), float(P0[ir_inc]), B[0].copy(),
                                float(VR[ir_inc]), dict(zip(FEATURES_123, F0[ir_inc])), rated)
         best = None
