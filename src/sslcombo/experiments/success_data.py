@@ -124,7 +124,8 @@ def make_model(out: str | Path, n: int, seed: int, *, workers: int = 1, backend:
     report = nan_free({"format": "sslcombo-success-report", "meta": meta, "plays": reports})
     write_json(report, d / "report.json")
     plot_reliability(reports, d / "reliability.png",
-                     f"success model on held-out trials (seed {seed}, {len(records)} trials)")
+                     f"success model on held-out trials (seed {seed}, {len(records) - n_pol} trials"
+                     + (f"; {n_pol} on-policy trials of seed {on_policy_seed})" if on_policy else ")"))
     return report
 
 
