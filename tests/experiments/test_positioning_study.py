@@ -73,6 +73,28 @@ def test_fit_beats_a_constant_rate_on_data_it_can_explain():
     assert [b["n"] for b in bins] == [2, 1]
 
 
+def test_on_policy_rows_and_the_split_per_source():
+    from sslcombo.experiments.success_data import ON_POLICY, make_model, on_policy_scenarios
+    from sslcombo.experiments.success_fit import held_out
+    from sslcombo.stp.success_features import FEATURES_123
+
+    sc = on_policy_scenarios(3, 11)
+    assert [s.positioning for s in sc] == ["search"] * 3 and sc[0].name == f"{ON_POLICY}-00000"
+    assert on_policy_scenarios(2, 11)[1].to_dict() == sc[1].to_dict()  # the first k of n are the same
+    feats = {k: 0.1 * i for i, k in enumerate(FEATURES_123)}
+    searched = {"branch": "123", "search": {"play": "123", "features": feats}}
+    rec = {"name": sc[0].name, "config": {**sc[0].to_dict(), "play": "123"}, "cls": "success",
+           "decisions": [{"branch": "search"}, searched]}
+    play, f, y = trial_features(rec)
+    assert play == "123" and y == 1 and f[FEATURES_123.index("turn_c")] == pytest.approx(feats["turn_c"])
+    # the searched play ended before its first kick, then the set-up timed out: no row
+    assert trial_features({**rec, "decisions": [searched, {"branch": "reschedule"}, {"branch": "search"}]}) is None
+    mask = held_out(["train"] * 8 + ["onpolicy"] * 4, 0.25)
+    assert mask.tolist() == [False] * 6 + [True] * 2 + [False] * 3 + [True]
+    with pytest.raises(ConfigError, match="seed other than"):
+        make_model("/nonexistent", 10, 5, fit_only=True, on_policy=10, on_policy_seed=5)
+
+
 def test_summary_counts_and_pairs():
     model = load_success_model()
     sc = study_scenarios(2, 3)
