@@ -87,7 +87,7 @@ def plot(curves: dict, per_plant: dict, labels: list[str], path: Path, title: st
     ax.set_xlabel(f"episodes on each plant (windows of {window}); thin: each plant, solid adapting, dashed nominal")
     ax.set_ylabel("success rate [%]")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7, loc="center right")
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2)
     ax.set_title(title, fontsize=9)
     return atomic.save_figure(fig, path, bbox_inches="tight")
 
