@@ -48,6 +48,9 @@ def _finite(*vals) -> bool:
 
 _HISTORY = 128  #: commands kept per robot (1.28 s at 100 Hz: longer than a robot stays tracked unseen)
 _DETECTIONS = 240  #: ball detections kept (4 s at 60 Hz): what the online adaptation fits kicks to
+#: states whose age of vision (``now`` minus the newest capture time) ``WorldState.vision_age`` is
+#: the median of (1 s at 100 Hz: several frames and drops, steady within a pass)
+_AGES = 100
 
 
 class WorldModel:
@@ -89,6 +92,7 @@ class WorldModel:
         #: as seen (unfiltered, the kicks' tracks for ``adapt.observer``)
         self.ball_detections: deque[tuple[float, float, float]] = deque(maxlen=_DETECTIONS)
         self._armed: dict[int, deque] = {}  # our robot id -> (t_effective, wanted kick speed or 0)
+        self._ages: deque[float] = deque(maxlen=_AGES)  # [s] now - newest capture time, per state asked for
 
     # -- notes ------------------------------------------------------------------------------------
     def _note(self, msg: str) -> None:
@@ -103,6 +107,7 @@ class WorldModel:
         self.ball_detections.clear()
         self._latest = -math.inf
         self._last_frame.clear()
+        self._ages.clear()
 
     # -- input ------------------------------------------------------------------------------------
     def update(self, frame) -> None:
@@ -297,5 +302,8 @@ class WorldModel:
         if self.own_kicks is not None and self.ball.last_accepted is not None and ball.status != "lost":
             ball = self._through_own_kicks(ball, ours, now)
         events = [f"t={te:.3f} {m}" for te, m in self._events if te >= now - cfg.notes_window]
+        if now >= self._latest > -math.inf:
+            self._ages.append(now - self._latest)
+        age = float(np.median(self._ages)) if self._ages else 0.0
         return WorldState(time=now, field=self.field, ball=ball, ours=tuple(ours), theirs=tuple(theirs),
-                          notes=tuple(events + status_notes))
+                          notes=tuple(events + status_notes), vision_age=age)

@@ -89,6 +89,10 @@ class WorldState:
     ours: tuple[RobotState, ...]
     theirs: tuple[RobotState, ...]
     notes: tuple[str, ...] = field(default=())  #: what the world model rejected, coasted or reset
+    #: [s] how old the newest vision is when the AI acts on it, as the world model has seen it
+    #: (median over its last states of their time minus the newest capture time: the vision
+    #: latency plus the wait for the next frame and dropped frames); 0 before any frame
+    vision_age: float = 0.0
 
     def our(self, robot_id: int) -> RobotState | None:
         """Our robot with this id, or None when it is not seen."""

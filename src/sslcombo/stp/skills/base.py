@@ -45,6 +45,16 @@ class SkillContext:
         """[m] distance from a robot's centre to the ball's centre when the ball touches the kicker."""
         return self.profile.kicker_offset + self.ball.radius
 
+    def loop_time(self, world: WorldState, robot: RobotState) -> float:
+        """[s] the perception-action loop of ``robot`` as the AI knows it: how old its vision is
+        (``WorldState.vision_age``, the world model's estimate: latency plus frame spacing), plus
+        one control period (``dt``: a decision waits for the next tick), plus, with the world
+        model's response model (``RobotState.control``: calibrated or nominal), the radio delay
+        and the drive's first-order lag. A correction of the plan made now shows in the robot's
+        motion, seen by vision, no sooner than this."""
+        c = robot.control
+        return float(world.vision_age) + self.dt + (c.lead + c.time_constant if c is not None else 0.0)
+
 
 @dataclass(frozen=True, slots=True)
 class SkillOutput:

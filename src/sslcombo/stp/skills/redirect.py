@@ -85,7 +85,10 @@ class RedirectParams:
     pass_detect_speed: float = 0.4  #: [m/s] a ball faster than this may be the pass
     capture_distance: float = 0.5  #: [m] ... if its path passes the spot within this
     line_weight: float = 100.0  #: [1] perpendicular mode: cost of leaving M relative to moving along it
-    along_margin: float = 0.05  #: [s] along-pass-line mode: arrive at least this early
+    #: [s] along-pass-line mode: arrive at least this early; None: one perception-action loop
+    #: of the robot (``SkillContext.loop_time``), so that it stands on the path before the ball
+    #: comes and its last corrections take effect where it meets the ball rather than chasing it
+    along_margin: float | None = None
     along_samples: int = 40  #: along-pass-line mode: path samples for the earliest reachable point
     spot_tolerance: float = 0.03  #: [m] at the spot
     success_angle: float = math.radians(25.0)  #: [rad] outgoing ball within this of the target: KICKED
@@ -107,8 +110,10 @@ class RedirectParams:
             v = getattr(self, key)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
                 raise ConfigError(f"redirect {key} must be a finite number > 0, got {v!r}")
-        if not (isinstance(self.along_margin, (int, float)) and math.isfinite(self.along_margin)):
-            raise ConfigError(f"redirect along_margin must be a finite number of seconds, got {self.along_margin!r}")
+        if self.along_margin is not None and not (isinstance(self.along_margin, (int, float))
+                                                  and math.isfinite(self.along_margin)):
+            raise ConfigError(f"redirect along_margin must be None or a finite number of seconds, "
+                              f"got {self.along_margin!r}")
         if not (isinstance(self.along_samples, int) and self.along_samples >= 2):
             raise ConfigError(f"redirect along_samples must be an int >= 2, got {self.along_samples!r}")
 
@@ -361,8 +366,8 @@ class Redirect:
             meet = nearest_meeting(path, robot.pos + ctx.contact_offset * heading_vector(self._heading))
         else:
             offset = ctx.contact_offset * heading_vector(self._heading)
-            meet = along_line_meeting(path, robot.pos, robot.vel, offset, ctx.profile, p.along_margin,
-                                      p.along_samples)
+            margin = ctx.loop_time(world, robot) if p.along_margin is None else p.along_margin
+            meet = along_line_meeting(path, robot.pos, robot.vel, offset, ctx.profile, margin, p.along_samples)
         t_left = meet.t - world.time
         if p.face_target:  # the paper's B: turn to the target from where it meets the ball
             aim = self._kick_for(meet.ball_vel, None, meet.ball_point, target)
