@@ -82,3 +82,19 @@ def test_mode_names():
     assert ControlMode.parse("along-pass-line") is ControlMode.ALONG_PASS_LINE
     with pytest.raises(ValueError, match="perpendicular"):
         ControlMode.parse("sideways")
+
+
+def test_loop_time_adds_vision_age_control_period_radio_and_lag():
+    """The margin of the along-pass-line meeting (``RedirectParams.along_margin`` None): one
+    perception-action loop as the AI knows it; without a response model only vision and the tick."""
+    from sslcombo.geometry.field import load_field
+    from sslcombo.stp.skills.base import SkillContext
+    from sslcombo.world.state import ControlState, RobotState, WorldState
+
+    ctx = SkillContext(PROF, BALL, dt=0.01)
+    ball = BallState(np.zeros(2), np.zeros(2), True, 0.0)
+    plain = RobotState(2, True, np.zeros(2), 0.0, np.zeros(2))
+    ctl = ControlState(0.02, np.zeros(2), 0.0, np.zeros(2), 0.0, 0.07)
+    world = WorldState(1.0, load_field("div-b"), ball, (plain,), (), vision_age=0.05)
+    assert ctx.loop_time(world, plain) == pytest.approx(0.06)
+    assert ctx.loop_time(world, RobotState(2, True, np.zeros(2), 0.0, np.zeros(2), control=ctl)) == pytest.approx(0.15)

@@ -32,6 +32,8 @@ def test_ball_at_rest():
     assert np.linalg.norm(s.ball.pos - [1.0, -0.5]) < 0.002  # [m], 1.4 mm noise
     assert s.ball.speed < 0.03  # [m/s]
     assert s.ball.status == "tracking" and s.ball.visible
+    assert s.vision_age == pytest.approx(DELAY)  # every state asked for DELAY after its newest frame
+    assert WorldModel(FIELD, BALL).state(0.0).vision_age == 0.0  # no frame yet
 
 
 def test_kick_detected_speed_and_latency_compensation():
