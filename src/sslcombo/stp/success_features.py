@@ -75,6 +75,7 @@ CLEAR_CAP = 1.0  #: [m] own_clearance is clipped to this
 MARGIN_CAP = 1.0  #: [s] margins are clipped to +- this (beyond it a pass is as safe / as lost as it gets)
 SAMPLES = 4  #: points per leg at which the margin is taken, besides the point nearest to each opponent
 _INF = 1e9
+_INT_MAX = 2 ** 62  #: no limit on the candidates rated
 #: fast-math flags without nnan/ninf (as ``analysis``'s kernels)
 FAST = {"nsz", "arcp", "contract", "afn", "reassoc"}
 
@@ -193,6 +194,19 @@ def _near_times(sx, sy, ex, ey, opp, rob, tn):
 @nb.njit(cache=True, fastmath=FAST, error_model="numpy", inline="always")
 def _clip(m):
     return min(max(m, -MARGIN_CAP), MARGIN_CAP)
+
+
+@nb.njit(cache=True, fastmath=FAST, error_model="numpy", inline="always")
+def _margin_bc(bx, by, cx, cy, vr, t_ab, end_bc, tn, ball, opp, rob, tbuf):
+    """The clipped margin of the second leg B->C kicked at ``vr`` at ``t_ab`` (``tn``, ``end_bc``:
+    ``_near_times`` of the leg): the cap when no opponent can matter within the clip range."""
+    t_end = _ball_time(vr, ball[2] * vr, ball[0], ball[1], end_bc)
+    near = False  # can any opponent matter (the bound of _leg_margin_raw)?
+    for q in range(opp.shape[0]):
+        near = near or tn[q] - t_end < t_ab + MARGIN_CAP
+    if not near:
+        return MARGIN_CAP
+    return _clip(_leg_margin_raw(bx, by, cx, cy, vr, ball, opp, rob, tbuf, t_ab - MARGIN_CAP, t_ab + MARGIN_CAP) - t_ab)
 
 
 @nb.njit(cache=True, fastmath=FAST, error_model="numpy", inline="always")
@@ -377,6 +391,16 @@ def _seg_dist2(px, py, sx, sy, ex, ey):
 
 
 @nb.njit(cache=True, fastmath=FAST, error_model="numpy", inline="always")
+def _blocked(opp, block2, sx, sy, ex, ey):
+    """Whether an opponent stands within sqrt(``block2``) of the segment s-e (it would stop the ball
+    where it stands)."""
+    for q in range(opp.shape[0]):
+        if _seg_dist2(opp[q, 0], opp[q, 1], sx, sy, ex, ey) < block2:
+            return True
+    return False
+
+
+@nb.njit(cache=True, fastmath=FAST, error_model="numpy", inline="always")
 def _z_part(row, cols, c, w_raw, w_full, f_lo, f_hi):
     """Component c's logit terms of the columns ``cols`` of a row (clipped features, their squares
     with ``w_full``: the square's weight per column, 0 without one)."""
@@ -406,9 +430,11 @@ def _logistic(row, w_raw, w_sq, sq_idx, w0, f_lo, f_hi, mix):
 
 @nb.njit(cache=True, fastmath=FAST, error_model="numpy")
 def _kernel_123(a, B, C, ib, ic, ivp, ivr, VP, VR, shots, ball, opp, rob, keeper, goal, r_obs, shot_speed, ok_b,
-                ok_c, lo, hi, min_clear, arrive, w_raw, w_sq, sq_idx, w0, f_lo, f_hi, mix, out, P):
+                ok_c, lo, hi, min_clear, block2, arrive, limit, w_raw, w_sq, sq_idx, w0, f_lo, f_hi, mix, out, P):
     """Features (out) and P(success) (P; -1: breaks a rule) per candidate; returns how many were
     rated in full (features and P computed; the own-clearance rule may then still reject them).
+    Once ``limit`` candidates have been rated the rest get P = -1 unrated (a batch may be drawn
+    larger than needed: the surplus costs nothing); also returns how many pairs were looked at.
 
     Candidate n is B[ib[n]], C[ic[n]], VP[ivp[n]] and VR[ivr[n]], one row each; with ``ivr`` of
     length 0 every pair n is rated at every entry of VR instead (rows n * len(VR) + k), sharing
@@ -425,15 +451,24 @@ def _kernel_123(a, B, C, ib, ic, ivp, ivr, VP, VR, shots, ball, opp, rob, keeper
     rated = 0
     every = ivr.shape[0] == 0
     nvr = VR.shape[0] if every else 1
+    kfast = 0  # the fastest redirect speed
+    for k in range(VR.shape[0]):
+        if VR[k] > VR[kfast]:
+            kfast = k
     # the first leg depends on B's spot and A's kick speed only: one margin per pair of them
     mab = np.full((B.shape[0], VP.shape[0]), np.nan)
     for n in range(ib.shape[0]):
+        if rated >= limit:  # enough: the rest of the batch stays unrated
+            for k in range(n * nvr, ib.shape[0] * nvr):
+                P[k] = -1.0
+            return rated, n
         i, j = ib[n], ic[n]
         bx, by, cx, cy = B[i, 0], B[i, 1], C[j, 0], C[j, 1]
         lab = math.sqrt((bx - a[0]) ** 2 + (by - a[1]) ** 2)
         lbc = math.sqrt((cx - bx) ** 2 + (cy - by) ** 2)
         base = n * nvr
-        if not (ok_b[i] and ok_c[j] and lo <= lab <= hi and lo <= lbc <= hi):
+        if not (ok_b[i] and ok_c[j] and lo <= lab <= hi and lo <= lbc <= hi) or \
+                _blocked(opp, block2, a[0], a[1], bx, by) or _blocked(opp, block2, bx, by, cx, cy):
             for k in range(nvr):
                 P[base + k] = -1.0
             continue
@@ -465,6 +500,12 @@ def _kernel_123(a, B, C, ib, ic, ivp, ivr, VP, VR, shots, ball, opp, rob, keeper
         if keeper[0] >= 0.0:
             y1 = _keeper_move(keeper[2], _keeper_target(keeper, goal_y, a[0], a[1], bx, by), t_ab, rob)
             tgt = _keeper_target(keeper, goal_y, bx, by, cx, cy)
+        # the second leg's margin grows with B's kick speed (the ball is sooner at every point of the
+        # same path, the opponents' times stay): lost (clipped low) at the fastest speed, lost at all
+        m_fast, lost = 0.0, False
+        if every and nvr > 1:
+            m_fast = _margin_bc(bx, by, cx, cy, VR[kfast], t_ab, end_bc, tn, ball, opp, rob, tbuf)
+            lost = m_fast <= -MARGIN_CAP
         for k in range(nvr):
             row = out[base + k]
             if k > 0:
@@ -473,12 +514,12 @@ def _kernel_123(a, B, C, ib, ic, ivp, ivr, VP, VR, shots, ball, opp, rob, keeper
             sw_r = ball[2] * vr
             t_bc, row[5] = _ball_time_speed(vr, sw_r, ball[0], ball[1], lbc)
             t_c = min(t_ab + t_bc, 10.0)
-            t_end = _ball_time(vr, sw_r, ball[0], ball[1], end_bc)
-            near = False  # can any opponent matter (the bound of _leg_margin_raw)?
-            for q in range(opp.shape[0]):
-                near = near or tn[q] - t_end < t_ab + MARGIN_CAP
-            row[7] = MARGIN_CAP if not near else _clip(_leg_margin_raw(
-                bx, by, cx, cy, vr, ball, opp, rob, tbuf, t_ab - MARGIN_CAP, t_ab + MARGIN_CAP) - t_ab)
+            if lost:  # lost at the fastest redirect: lost at every slower one
+                row[7] = -MARGIN_CAP
+            elif every and k == kfast:
+                row[7] = m_fast
+            else:
+                row[7] = _margin_bc(bx, by, cx, cy, vr, t_ab, end_bc, tn, ball, opp, rob, tbuf)
             row[9] = _clip(shots[j, 3] - t_c)
             row[11] = t_c
             if keeper[0] >= 0.0:
@@ -498,12 +539,12 @@ def _kernel_123(a, B, C, ib, ic, ivp, ivr, VP, VR, shots, ball, opp, rob, keeper
             # the rules on a rated candidate: no teammate in the ball's way, and (``arrive``) the
             # ball reaches B and C before it stops
             P[base + k] = p if clear >= min_clear and not (arrive and t_ab + t_bc >= 10.0) else -1.0
-    return rated
+    return rated, ib.shape[0]
 
 
 @nb.njit(cache=True, fastmath=FAST, error_model="numpy")
-def _kernel_direct(a, C, ic, ivp, VP, shots, ball, opp, rob, keeper, goal, r_obs, shot_speed, ok_c, lo, hi, arrive,
-                   w_raw, w_sq, sq_idx, w0, f_lo, f_hi, mix, out, P):
+def _kernel_direct(a, C, ic, ivp, VP, shots, ball, opp, rob, keeper, goal, r_obs, shot_speed, ok_c, lo, hi, block2,
+                   arrive, w_raw, w_sq, sq_idx, w0, f_lo, f_hi, mix, out, P):
     tbuf = np.empty(SAMPLES)
     goal_y = 0.5 * (goal[1] + goal[2])
     k0 = 8
@@ -512,7 +553,7 @@ def _kernel_direct(a, C, ic, ivp, VP, shots, ball, opp, rob, keeper, goal, r_obs
         j = ic[n]
         cx, cy = C[j, 0], C[j, 1]
         lac = math.sqrt((cx - a[0]) ** 2 + (cy - a[1]) ** 2)
-        if not (ok_c[j] and lo <= lac <= hi):
+        if not (ok_c[j] and lo <= lac <= hi) or _blocked(opp, block2, a[0], a[1], cx, cy):
             P[n] = -1.0
             continue
         vp = VP[ivp[n]]
@@ -669,7 +710,7 @@ def _weights(model, n_raw: int):
 
 def rate_123(scene: Scene, a, b_spots, c_spots, ib, ic, ivp, ivr, pass_speeds, redirect_speeds, *, model=None,
              ok_b=None, ok_c=None, legs=(0.0, np.inf), min_clear: float = 0.0, shots: np.ndarray | None = None,
-             arrive: bool = False):
+             arrive: bool = False, block: float = 0.0, limit: int | None = None):
     """(P (N,), features (N, len(FEATURES_123)), rated) of N candidates: B at ``b_spots[ib[n]]``, C at
     ``c_spots[ic[n]]``, A's kick ``pass_speeds[ivp[n]]``, B's ``redirect_speeds[ivr[n]]`` [m/s]; with
     an empty ``ivr``, every (ib, ic, ivp) at every redirect speed (N = len(ib) x len(redirect_speeds),
@@ -678,8 +719,11 @@ def rate_123(scene: Scene, a, b_spots, c_spots, ib, ic, ivp, ivr, pass_speeds, r
     ``model``: a ``success_model.PlayModel`` of the 1-2-3 shoot (None: P is 0.5). A candidate whose
     spot is not allowed (``ok_b``/``ok_c`` False) or whose leg lies outside ``legs`` [m] gets
     P = -1 and no features (its row is undefined); one whose ``own_clearance`` is below
-    ``min_clear`` [m] (a teammate in the ball's way) gets P = -1 with its features. ``rated``: how
-    many candidates had their features and P computed."""
+    ``min_clear`` [m] (a teammate in the ball's way) gets P = -1 with its features; so does, without
+    features, one with an opponent within ``block`` [m] of either pass (it stands in the ball's way).
+    ``rated``: how many candidates had their features and P computed; with ``limit``, pairs stop
+    being rated once at least that many were (the rest get P = -1, unrated), and a fourth value is
+    returned: how many of the (ib, ic, ivp) entries were looked at."""
     b_spots, c_spots = _pts(b_spots), _pts(c_spots)
     idx = [np.ascontiguousarray(v, dtype=np.int64) for v in (ib, ic, ivp, ivr)]
     redirect_speeds = np.ascontiguousarray(redirect_speeds, dtype=float).reshape(-1)
@@ -689,17 +733,17 @@ def rate_123(scene: Scene, a, b_spots, c_spots, ib, ic, ivp, ivr, pass_speeds, r
     ok_c = np.ones(c_spots.shape[0], dtype=np.bool_) if ok_c is None else np.ascontiguousarray(ok_c, dtype=np.bool_)
     out = np.empty((n, len(FEATURES_123)))
     P = np.empty(n)
-    rated = _kernel_123(np.asarray(a, dtype=float).reshape(2), b_spots, c_spots, *idx,
+    rated, looked = _kernel_123(np.asarray(a, dtype=float).reshape(2), b_spots, c_spots, *idx,
                 np.ascontiguousarray(pass_speeds, dtype=float).reshape(-1),
                 redirect_speeds, shots, scene.ball, scene.opp,
                 scene.rob, scene.keeper, scene.goal, scene.r_obs, scene.shot_speed, ok_b, ok_c, float(legs[0]), float(legs[1]),
-                        float(min_clear), bool(arrive),
+                        float(min_clear), float(block) ** 2, bool(arrive), _INT_MAX if limit is None else int(limit),
                         *_weights(model, len(FEATURES_123)), out, P)
-    return P, out, int(rated)
+    return (P, out, int(rated)) if limit is None else (P, out, int(rated), int(looked))
 
 
 def rate_direct(scene: Scene, a, c_spots, ic, ivp, pass_speeds, *, model=None, ok_c=None, legs=(0.0, np.inf),
-                shots: np.ndarray | None = None, arrive: bool = False):
+                shots: np.ndarray | None = None, arrive: bool = False, block: float = 0.0):
     """(P (N,), features (N, len(FEATURES_DIRECT)), rated) of N direct passes to ``c_spots[ic[n]]`` at
     ``pass_speeds[ivp[n]]`` (as ``rate_123``)."""
     c_spots = _pts(c_spots)
@@ -713,7 +757,7 @@ def rate_direct(scene: Scene, a, c_spots, ic, ivp, pass_speeds, *, model=None, o
     rated = _kernel_direct(np.asarray(a, dtype=float).reshape(2), c_spots, ic, ivp,
                    np.ascontiguousarray(pass_speeds, dtype=float).reshape(-1), shots, scene.ball, scene.opp, scene.rob,
                            scene.keeper, scene.goal, scene.r_obs, scene.shot_speed, ok_c, float(legs[0]), float(legs[1]),
-                           bool(arrive), *_weights(model, len(FEATURES_DIRECT)), out, P)
+                           float(block) ** 2, bool(arrive), *_weights(model, len(FEATURES_DIRECT)), out, P)
     return P, out, int(rated)
 
 
