@@ -291,12 +291,15 @@ def test_trial_comparison(browser, tmp_path):
             q = next(q for q in path[len(path) // 2:] if all(math.hypot(q[0] - r["x"], q[1] - r["y"]) > 0.25 for r in robots))
             qx, qy = page.evaluate("([x, y]) => window.sslViewer.worldToCanvas(x, y)", q)
             assert near_rgb(page, "field", qx, qy, SUCCESS_RGB, r=2, css=False), q
-            # the heat map: its fullest cell is red
+            # the heat map: its fullest cell is red, read at a point of it that no robot covers (the
+            # failures often end where C stands, and the robots are drawn over the heat map)
             h = c["heat"]
             if h["max"]:
-                n = h["counts"].index(h["max"])
-                x = h["x0"] + (n % h["nx"] + 0.5) * h["cell"]
-                y = h["y0"] + (n // h["nx"] + 0.5) * h["cell"]
+                fullest = [n for n, k in enumerate(h["counts"]) if k == h["max"]]
+                inside = [(fx, fy) for fx in (0.5, 0.15, 0.85) for fy in (0.5, 0.15, 0.85)]
+                x, y = next((x, y) for n in fullest for fx, fy in inside
+                            for x, y in [(h["x0"] + (n % h["nx"] + fx) * h["cell"], h["y0"] + (n // h["nx"] + fy) * h["cell"])]
+                            if all(math.hypot(x - r["x"], y - r["y"]) > 0.14 for r in robots))
                 rgb = field_rgb(page, x, y)
                 assert rgb[0] > 150 and rgb[0] - rgb[1] > 60, (x, y, rgb)
             assert legend_swatch_has(page, "success (", SUCCESS_RGB)
